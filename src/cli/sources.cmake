@@ -1,0 +1,3 @@
+set(OBSCURA_CLI_SOURCES
+  src/cli/main.cpp
+)

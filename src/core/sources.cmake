@@ -1,0 +1,3 @@
+list(APPEND OBSCURA_SOURCES
+  src/core/atomic_file.cpp
+)

@@ -1,0 +1,3 @@
+list(APPEND OBSCURA_SOURCES
+  src/geometry/triangle_mesh.cpp
+)

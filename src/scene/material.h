@@ -1,0 +1,42 @@
+// Surface description shared by every integrator: a mix of lobes plus emission.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "core/rgb.h"
+#include "core/vec.h"
+#include "image/texture.h"
+
+namespace obscura {
+
+// The lobe fractions are probabilities of choosing each lobe at a hit and sum to at most 1
+// (what is left is absorbed). All colours are linear RGB in [0, 1]; emission is radiance.
+struct Material {
+  std::string name;
+  Rgb color{0.8f};  // diffuse reflectivity (multiplied by the texture when present)
+  std::shared_ptr<const Texture> color_texture;
+  float diffuse = 1.0f;      // Lambertian reflection
+  float specular = 0.0f;     // ideal mirror
+  float transparent = 0.0f;  // smooth dielectric (Fresnel reflection and refraction)
+  float translucent = 0.0f;  // Lambertian transmission to the back side
+  Rgb specular_color{1.0f};
+  Rgb transmission_color{1.0f};
+  float ior = 1.5f;
+  Rgb emission{0.0f};  // emitted radiance, front side only
+  bool two_sided = true;  // false: back faces are black to the renderer (emission is always front only)
+
+  // Diffuse reflectivity at a texture coordinate, including the lobe fraction: R(P) of eq. 3.2.
+  Rgb diffuse_reflectivity(Vec2 uv) const {
+    const Rgb c = color_texture ? color * color_texture->lookup(uv) : color;
+    return c * diffuse;
+  }
+  // Area-averaged diffuse reflectivity, for Rave (eq. 3.4).
+  Rgb average_diffuse_reflectivity() const {
+    return (color_texture ? color * color_texture->average() : color) * diffuse;
+  }
+  bool is_emissive() const { return !emission.is_black(); }
+  bool is_purely_diffuse() const { return specular == 0 && transparent == 0 && translucent == 0; }
+};
+
+}  // namespace obscura
