@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "core/warnings.h"
 #include "geometry/triangle_mesh.h"
 #include "scene/camera.h"
@@ -27,6 +29,9 @@ struct Scene {
   std::vector<PointLight> point_lights;
   std::vector<DirectionalLight> directional_lights;
   std::optional<Camera> camera;
+  // The scene file's "render" and "obscurance" blocks, kept as written: the layers that own those
+  // settings parse them strictly (the scene layer cannot know their keys).
+  nlohmann::json settings = nlohmann::json::object();
   Warnings warnings;  // problems found while loading, reported once each by the caller
 
   Bounds3 bounds() const {
