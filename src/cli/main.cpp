@@ -1,0 +1,2 @@
+// obscura command line (being written).
+int main() { return 0; }
