@@ -10,6 +10,13 @@ namespace obscura {
 
 class Warnings {
  public:
+  Warnings() = default;
+  // Movable so scenes can be returned by value; the mutex itself is never moved.
+  Warnings(Warnings&& o) noexcept : entries_(std::move(o.entries_)) {}
+  Warnings& operator=(Warnings&& o) noexcept {
+    entries_ = std::move(o.entries_);
+    return *this;
+  }
   // `category` groups repeats ("degenerate triangles skipped"); `example` names the first instance.
   void add(const std::string& category, const std::string& example, size_t count = 1) {
     std::lock_guard<std::mutex> lock(mutex_);
