@@ -1,1 +1,4 @@
-list(APPEND OBSCURA_SOURCES)
+list(APPEND OBSCURA_SOURCES
+  src/accel/embree_device.cpp
+  src/accel/ray_scene.cpp
+)

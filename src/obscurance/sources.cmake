@@ -1,1 +1,5 @@
-list(APPEND OBSCURA_SOURCES)
+list(APPEND OBSCURA_SOURCES
+  src/obscurance/ambient.cpp
+  src/obscurance/estimator.cpp
+  src/obscurance/falloff.cpp
+)

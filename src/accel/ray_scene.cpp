@@ -1,0 +1,146 @@
+#include "accel/ray_scene.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "core/error.h"
+
+namespace obscura {
+
+namespace {
+
+float offset_scale(Vec3 p) {
+  // ~64 float ulps of the largest coordinate, and never below an absolute floor for points near 0.
+  const float m = std::max(std::fabs(p.x), std::max(std::fabs(p.y), std::fabs(p.z)));
+  return 1e-5f + m * 8e-6f;
+}
+
+void fill_ray(const Ray& ray, RTCRay& r) {
+  r.org_x = ray.origin.x;
+  r.org_y = ray.origin.y;
+  r.org_z = ray.origin.z;
+  r.dir_x = ray.direction.x;
+  r.dir_y = ray.direction.y;
+  r.dir_z = ray.direction.z;
+  r.tnear = 0.0f;
+  r.tfar = ray.tmax;
+  r.time = 0.0f;
+  r.mask = 0xFFFFFFFFu;
+  r.id = 0;
+  r.flags = 0;
+}
+
+}  // namespace
+
+Ray spawn_ray(Vec3 p, Vec3 ng, Vec3 dir, float tmax) {
+  const float side = dot(ng, dir) >= 0 ? 1.0f : -1.0f;
+  const float eps = offset_scale(p);
+  return Ray{p + ng * (side * eps), dir, tmax};
+}
+
+Ray spawn_ray_to(Vec3 p, Vec3 ng, Vec3 target) {
+  const Vec3 d = target - p;
+  const float dist = length(d);
+  const Vec3 dir = d / dist;
+  Ray r = spawn_ray(p, ng, dir);
+  // Stop short of the target by the same relative margin the origin was pushed by.
+  r.tmax = std::max(0.0f, dist * (1.0f - 1e-4f) - offset_scale(target));
+  return r;
+}
+
+RayScene::RayScene(const EmbreeDevice& device, const Scene& scene) : scene_(scene) {
+  const auto start = std::chrono::steady_clock::now();
+  handle_ = rtcNewScene(device.handle());
+  rtcSetSceneFlags(handle_, RTC_SCENE_FLAG_ROBUST);
+  rtcSetSceneBuildQuality(handle_, RTC_BUILD_QUALITY_MEDIUM);
+  for (uint32_t id = 0; id < scene.objects.size(); ++id) {
+    const TriangleMesh& mesh = scene.objects[id].mesh;
+    RTCGeometry geometry = rtcNewGeometry(device.handle(), RTC_GEOMETRY_TYPE_TRIANGLE);
+    // Embree may read 16 bytes from the last vertex: one spare float3 of padding.
+    auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                                 3 * sizeof(float), mesh.positions.size() + 1));
+    auto* indices = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                                   3 * sizeof(uint32_t), mesh.triangle_count()));
+    if (!vertices || !indices) {
+      rtcReleaseGeometry(geometry);
+      device.check("allocating geometry for '" + scene.objects[id].name + "'");
+      throw SystemError("Embree could not allocate geometry for '" + scene.objects[id].name + "'");
+    }
+    for (size_t i = 0; i < mesh.positions.size(); ++i) {
+      vertices[3 * i] = mesh.positions[i].x;
+      vertices[3 * i + 1] = mesh.positions[i].y;
+      vertices[3 * i + 2] = mesh.positions[i].z;
+    }
+    std::copy(mesh.indices.begin(), mesh.indices.end(), indices);
+    rtcCommitGeometry(geometry);
+    rtcAttachGeometryByID(handle_, geometry, id);
+    rtcReleaseGeometry(geometry);
+    bounds_.extend(mesh.bounds());
+  }
+  rtcCommitScene(handle_);
+  device.check("building the ray-tracing scene");
+  build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+RayScene::~RayScene() { rtcReleaseScene(handle_); }
+
+bool RayScene::intersect(const Ray& ray, Hit* hit) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit rh;
+  fill_ray(ray, rh.ray);
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(handle_, &context, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
+  hit->t = rh.ray.tfar;
+  hit->object = rh.hit.geomID;
+  hit->triangle = rh.hit.primID;
+  hit->b1 = rh.hit.u;
+  hit->b2 = rh.hit.v;
+  return true;
+}
+
+bool RayScene::occluded(const Ray& ray) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRay r;
+  fill_ray(ray, r);
+  rtcOccluded1(handle_, &context, &r);
+  return r.tfar < 0.0f;  // Embree sets tfar to -inf on a hit
+}
+
+SurfacePoint RayScene::surface(const Ray& ray, const Hit& hit) const {
+  const SceneObject& object = scene_.objects[hit.object];
+  const TriangleMesh& mesh = object.mesh;
+  const uint32_t i0 = mesh.indices[3 * hit.triangle], i1 = mesh.indices[3 * hit.triangle + 1],
+                 i2 = mesh.indices[3 * hit.triangle + 2];
+  const float b0 = 1.0f - hit.b1 - hit.b2;
+  const Vec3 p0 = mesh.positions[i0], p1 = mesh.positions[i1], p2 = mesh.positions[i2];
+  SurfacePoint s;
+  s.object = hit.object;
+  s.triangle = hit.triangle;
+  s.material = object.material;
+  // Barycentric interpolation is more accurate than origin + t * direction far from the origin.
+  s.position = p0 * b0 + p1 * hit.b1 + p2 * hit.b2;
+  Vec3 ng = normalize(cross(p1 - p0, p2 - p0));
+  s.front_face = dot(ng, ray.direction) < 0;
+  Vec3 ns = ng;
+  if (!mesh.normals.empty()) {
+    const Vec3 n = mesh.normals[i0] * b0 + mesh.normals[i1] * hit.b1 + mesh.normals[i2] * hit.b2;
+    const float len = length(n);
+    if (len > 0) ns = n / len;
+    // Shading normals that disagree with the winding are treated as flipped winding.
+    if (dot(ns, ng) < 0) ns = -ns;
+  }
+  if (!s.front_face) {
+    ng = -ng;
+    ns = -ns;
+  }
+  s.geometric_normal = ng;
+  s.shading_normal = ns;
+  if (!mesh.uvs.empty()) s.uv = mesh.uvs[i0] * b0 + mesh.uvs[i1] * hit.b1 + mesh.uvs[i2] * hit.b2;
+  return s;
+}
+
+}  // namespace obscura

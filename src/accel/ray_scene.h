@@ -1,0 +1,48 @@
+// The immutable ray-tracing scene: Embree geometry plus the per-vertex data shading needs.
+#pragma once
+
+#include <embree3/rtcore.h>
+
+#include <memory>
+#include <vector>
+
+#include "accel/embree_device.h"
+#include "accel/ray.h"
+#include "scene/scene.h"
+
+namespace obscura {
+
+class RayScene {
+ public:
+  // Compiles `scene`; keeps a reference to it (the scene must outlive this object).
+  RayScene(const EmbreeDevice& device, const Scene& scene);
+  ~RayScene();
+  RayScene(const RayScene&) = delete;
+  RayScene& operator=(const RayScene&) = delete;
+
+  // Closest hit in (0, ray.tmax]. Thread-safe.
+  bool intersect(const Ray& ray, Hit* hit) const;
+  // True if anything lies in (0, ray.tmax]. Thread-safe.
+  bool occluded(const Ray& ray) const;
+
+  SurfacePoint surface(const Ray& ray, const Hit& hit) const;
+  const Scene& scene() const { return scene_; }
+  const Material& material(uint32_t index) const { return scene_.materials[index]; }
+  Bounds3 bounds() const { return bounds_; }
+  double build_seconds() const { return build_seconds_; }
+
+ private:
+  const Scene& scene_;
+  RTCScene handle_ = nullptr;
+  Bounds3 bounds_;
+  double build_seconds_ = 0;
+};
+
+// A ray leaving surface point `p` (geometric normal `ng`) in direction `dir`, with its origin
+// pushed off the surface to the side `dir` goes, by an amount that scales with the coordinates'
+// magnitude (float spacing), so the ray cannot re-hit the triangle it starts on.
+Ray spawn_ray(Vec3 p, Vec3 ng, Vec3 dir, float tmax = std::numeric_limits<float>::infinity());
+// A ray from `p` towards `target` that stops just short of it (shadow rays).
+Ray spawn_ray_to(Vec3 p, Vec3 ng, Vec3 target);
+
+}  // namespace obscura

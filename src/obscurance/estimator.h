@@ -1,0 +1,49 @@
+// Monte Carlo estimator of the obscurance W(P) (eq. 3.6, and eq. 4.3 with colour bleeding):
+// cosine-distributed rays limited to dmax, each contributing ρ(d) (times R(Q) with colour
+// bleeding), or 1 (Rave with colour bleeding) when nothing is hit within dmax.
+#pragma once
+
+#include <cstdint>
+
+#include "accel/ray_scene.h"
+#include "core/rgb.h"
+#include "obscurance/falloff.h"
+#include "sampling/sampler.h"
+
+namespace obscura {
+
+struct ObscuranceEstimate {
+  Rgb w;          // mean of the ray values: the estimate of W(P)
+  Rgb variance;   // sample variance of one ray's value (divide by rays for the mean's variance)
+  uint32_t rays = 0;
+  Rgb standard_error() const;
+};
+
+class ObscuranceEstimator {
+ public:
+  // `sampler.count()` is the number of rays per estimate. `open_value` is what a ray that meets
+  // nothing within dmax contributes: Rave with colour bleeding, 1 without.
+  ObscuranceEstimator(const RayScene& scene, const Falloff& falloff, const Sampler& sampler, float dmax,
+                      bool color_bleeding, Rgb average_reflectivity);
+
+  // W at point `p` with geometric normal `ng` and shading normal `ns` (both on the side the
+  // obscurance hemisphere faces). `element` seeds the sampler (pixel sample, texel, vertex).
+  ObscuranceEstimate estimate(Vec3 p, Vec3 ng, Vec3 ns, uint64_t element, uint32_t dimension) const;
+
+  float dmax() const { return dmax_; }
+  bool color_bleeding() const { return color_bleeding_; }
+  uint32_t rays_per_estimate() const { return sampler_.count(); }
+
+ private:
+  // R(Q) at a hit, with the texture looked up only where the material has one.
+  Rgb reflectivity_at(const Ray& ray, const Hit& hit) const;
+
+  const RayScene& scene_;
+  const Falloff& falloff_;
+  const Sampler& sampler_;
+  float dmax_;
+  bool color_bleeding_;
+  Rgb open_value_;
+};
+
+}  // namespace obscura
