@@ -1,0 +1,42 @@
+#include "render/integrator.h"
+
+#include "core/error.h"
+#include "render/ao_integrator.h"
+#include "render/obscurance_integrator.h"
+#include "render/path_tracer.h"
+
+namespace obscura {
+
+namespace {
+
+struct Entry {
+  const char* name;
+  std::unique_ptr<Integrator> (*make)(const IntegratorInputs&);
+};
+
+template <typename T>
+std::unique_ptr<Integrator> make(const IntegratorInputs& inputs) {
+  return std::make_unique<T>(inputs);
+}
+
+const Entry kRegistry[] = {
+    {"obscurance", &make<ObscuranceIntegrator>},
+    {"pathtrace", &make<PathTracer>},
+    {"ao", &make<AoIntegrator>},
+};
+
+}  // namespace
+
+std::unique_ptr<Integrator> make_integrator(const std::string& name, const IntegratorInputs& inputs) {
+  for (const Entry& e : kRegistry)
+    if (name == e.name) return e.make(inputs);
+  throw InputError("", "integrator", "unknown integrator '" + name + "' (choose obscurance, pathtrace, ao)");
+}
+
+std::vector<std::string> integrator_names() {
+  std::vector<std::string> names;
+  for (const Entry& e : kRegistry) names.push_back(e.name);
+  return names;
+}
+
+}  // namespace obscura

@@ -1,0 +1,41 @@
+// Per-sample tracers, registered by name. Threading, tiling and progress live in render_job; an
+// integrator only answers "what does this camera ray see", per AOV.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "accel/ray_scene.h"
+#include "render/light_set.h"
+#include "render/ray_counts.h"
+#include "render/settings.h"
+
+namespace obscura {
+
+// Everything an integrator needs, resolved once per render (dmax and the ambient term included).
+struct IntegratorInputs {
+  const RayScene& scene;
+  const LightSet& lights;
+  RenderSettings render;
+  ObscuranceSettings obscurance;
+  float dmax;                  // resolved: given, or from the scene's bounds
+  Rgb average_reflectivity;    // Rave, computed or given
+  Rgb ambient_intensity;       // IA, computed or given
+};
+
+class Integrator {
+ public:
+  virtual ~Integrator() = default;
+  // Output layers; the first is the final image.
+  virtual std::vector<std::string> aov_names() const = 0;
+  // Adds this sample's value of every AOV to `aovs` (one Rgb per name, same order).
+  virtual void trace(const Ray& camera_ray, uint64_t pixel, uint32_t sample, Rgb* aovs, RayCounts& counts) const = 0;
+};
+
+// "obscurance" (ray-traced obscurances, ch. 6.1), "pathtrace" (reference), "ao" (pbrt-v4's
+// ambientocclusion). Throws InputError for other names.
+std::unique_ptr<Integrator> make_integrator(const std::string& name, const IntegratorInputs& inputs);
+std::vector<std::string> integrator_names();
+
+}  // namespace obscura

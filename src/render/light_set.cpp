@@ -1,0 +1,94 @@
+#include "render/light_set.h"
+
+#include <cmath>
+
+#include "sampling/warp.h"
+
+namespace obscura {
+
+namespace {
+constexpr float kInvPi = 0.318309886183791f;
+
+std::vector<double> gather(const RayScene& scene, std::vector<EmissiveTriangle>& triangles,
+                           std::vector<int64_t>& first_light) {
+  std::vector<double> power;
+  const Scene& s = scene.scene();
+  first_light.assign(s.objects.size(), -1);
+  for (size_t o = 0; o < s.objects.size(); ++o) {
+    const Material& m = s.materials[s.objects[o].material];
+    if (!m.is_emissive()) continue;
+    first_light[o] = static_cast<int64_t>(triangles.size());
+    const TriangleMesh& mesh = s.objects[o].mesh;
+    for (size_t t = 0; t < mesh.triangle_count(); ++t) {
+      EmissiveTriangle e;
+      e.p0 = mesh.positions[mesh.indices[3 * t]];
+      e.e1 = mesh.positions[mesh.indices[3 * t + 1]] - e.p0;
+      e.e2 = mesh.positions[mesh.indices[3 * t + 2]] - e.p0;
+      const Vec3 c = cross(e.e1, e.e2);
+      e.area = 0.5f * length(c);
+      e.normal = c / (2.0f * e.area);
+      e.emission = m.emission;
+      triangles.push_back(e);
+      power.push_back(static_cast<double>(e.area) * std::max(1e-8f, m.emission.luminance()));
+    }
+  }
+  return power;
+}
+}  // namespace
+
+LightSet::LightSet(const RayScene& scene) : scene_(scene), select_(gather(scene, triangles_, first_light_of_object_)) {}
+
+LightPointSample LightSet::sample_area(float u_select, Vec2 u_point) const {
+  float pmf = 0;
+  const size_t i = select_.sample(u_select, &pmf);
+  const EmissiveTriangle& e = triangles_[i];
+  const Vec2 b = uniform_triangle(u_point);
+  return {e.p0 + e.e1 * b.x + e.e2 * b.y, e.normal, e.emission, pmf / e.area};
+}
+
+float LightSet::pdf_area(uint32_t object, uint32_t triangle) const {
+  if (object >= first_light_of_object_.size() || first_light_of_object_[object] < 0) return 0;
+  const size_t i = static_cast<size_t>(first_light_of_object_[object]) + triangle;
+  return select_.pmf(i) / triangles_[i].area;
+}
+
+Rgb LightSet::direct_lambert(Vec3 p, Vec3 ng, Vec3 n, Rgb r, float u_select, Vec2 u_point, bool mis_bsdf,
+                             float bsdf_pick, RayCounts& counts) const {
+  Rgb sum(0.0f);
+  const Rgb f = r * kInvPi;
+  if (!triangles_.empty()) {
+    const LightPointSample ls = sample_area(u_select, u_point);
+    const Vec3 d = ls.point - p;
+    const float dist2 = dot(d, d);
+    const Vec3 wi = d / std::sqrt(dist2);
+    const float cos_s = dot(wi, n), cos_l = -dot(wi, ls.normal);
+    if (cos_s > 0 && cos_l > 0 && dot(wi, ng) > 0) {
+      ++counts.shadow;
+      if (!scene_.occluded(spawn_ray_to(p, ng, ls.point))) {
+        const float pdf_solid_angle = ls.pdf_area * dist2 / cos_l;
+        float weight = 1.0f;
+        if (mis_bsdf) weight = power_heuristic(pdf_solid_angle, bsdf_pick * cos_s * kInvPi);
+        sum += ls.emission * f * (weight * cos_s / pdf_solid_angle);
+      }
+    }
+  }
+  for (const PointLight& light : scene_.scene().point_lights) {
+    const Vec3 d = light.position - p;
+    const float dist2 = dot(d, d);
+    const Vec3 wi = d / std::sqrt(dist2);
+    const float cos_s = dot(wi, n);
+    if (cos_s <= 0 || dot(wi, ng) <= 0) continue;
+    ++counts.shadow;
+    if (!scene_.occluded(spawn_ray_to(p, ng, light.position))) sum += light.intensity * f * (cos_s / dist2);
+  }
+  for (const DirectionalLight& light : scene_.scene().directional_lights) {
+    const Vec3 wi = -light.direction;
+    const float cos_s = dot(wi, n);
+    if (cos_s <= 0 || dot(wi, ng) <= 0) continue;
+    ++counts.shadow;
+    if (!scene_.occluded(spawn_ray(p, ng, wi))) sum += light.irradiance * f * cos_s;
+  }
+  return sum;
+}
+
+}  // namespace obscura

@@ -1,0 +1,55 @@
+// Every light of a scene in the form direct lighting needs: emissive triangles chosen by power
+// and sampled uniformly by area, plus point and directional lights.
+#pragma once
+
+#include <vector>
+
+#include "accel/ray_scene.h"
+#include "render/ray_counts.h"
+#include "sampling/distribution.h"
+
+namespace obscura {
+
+struct EmissiveTriangle {
+  Vec3 p0, e1, e2;  // p0 + b1 e1 + b2 e2
+  Vec3 normal;      // unit, the emitting (front) side
+  float area;
+  Rgb emission;
+};
+
+struct LightPointSample {
+  Vec3 point, normal;
+  Rgb emission;
+  float pdf_area;  // selection probability / triangle area
+};
+
+class LightSet {
+ public:
+  explicit LightSet(const RayScene& scene);
+
+  bool has_area_lights() const { return !triangles_.empty(); }
+  LightPointSample sample_area(float u_select, Vec2 u_point) const;
+  // Area-measure pdf with which sample_area picks a point on triangle `triangle` of `object`
+  // (0 if it is not emissive): used to weight BSDF-sampled hits of emitters (MIS).
+  float pdf_area(uint32_t object, uint32_t triangle) const;
+
+  // Radiance reflected towards the viewer by a Lambertian lobe of reflectivity `r` around the
+  // hemisphere normal `n` (geometric normal `ng` on the same side) at `p`: one shadow ray to a
+  // sampled point on the area lights and one to each point and directional light.
+  // `mis_bsdf` weights the area-light sample against cosine BSDF sampling with the power heuristic
+  // (the path tracer does; the obscurance renderer samples lights only). `bsdf_pick` is the
+  // probability with which the caller's BSDF sampling would have chosen this lobe.
+  Rgb direct_lambert(Vec3 p, Vec3 ng, Vec3 n, Rgb r, float u_select, Vec2 u_point, bool mis_bsdf, float bsdf_pick,
+                     RayCounts& counts) const;
+
+ private:
+  const RayScene& scene_;
+  std::vector<EmissiveTriangle> triangles_;
+  Distribution1D select_;
+  std::vector<int64_t> first_light_of_object_;  // -1 for objects that do not emit
+};
+
+// Power heuristic with exponent 2.
+inline float power_heuristic(float a, float b) { return a * a / (a * a + b * b); }
+
+}  // namespace obscura

@@ -1,0 +1,97 @@
+#include "render/obscurance_integrator.h"
+
+#include "render/dielectric.h"
+#include "sampling/hash.h"
+
+namespace obscura {
+
+namespace {
+enum Aov { kFinal, kObscurance, kDiffuse, kDirect, kIndirect, kSpecular };
+}
+
+ObscuranceIntegrator::ObscuranceIntegrator(const IntegratorInputs& inputs)
+    : in_(inputs),
+      pixel_sampler_(make_sampler(inputs.render.sampler, inputs.render.spp, inputs.render.seed)),
+      obscurance_sampler_(make_sampler(inputs.render.sampler, inputs.obscurance.rays, mix64(inputs.render.seed + 1))),
+      falloff_(make_falloff(inputs.obscurance.rho)),
+      estimator_(std::make_unique<ObscuranceEstimator>(inputs.scene, *falloff_, *obscurance_sampler_, inputs.dmax,
+                                                        inputs.obscurance.color_bleeding,
+                                                        inputs.average_reflectivity)) {}
+
+std::vector<std::string> ObscuranceIntegrator::aov_names() const {
+  return {"final", "obscurance", "diffuse", "direct", "indirect", "specular"};
+}
+
+void ObscuranceIntegrator::trace(const Ray& camera_ray, uint64_t pixel, uint32_t sample, Rgb* aovs,
+                                 RayCounts& counts) const {
+  const RayScene& scene = in_.scene;
+  Ray ray = camera_ray;
+  Rgb throughput(1.0f);
+  ++counts.camera;
+  for (uint32_t depth = 0; depth < in_.render.max_depth; ++depth) {
+    const bool primary = depth == 0;
+    Hit hit;
+    if (!scene.intersect(ray, &hit)) break;
+    const SurfacePoint sp = scene.surface(ray, hit);
+    const Material& m = scene.material(sp.material);
+    const uint32_t dim = depth * Dim::kDimsPerBounce;
+    Rgb light(0.0f);  // what this hit sends towards the previous vertex
+
+    if (m.is_emissive() && sp.front_face) {
+      light += m.emission;
+      if (primary) aovs[kDirect] += m.emission;
+    }
+    // Diffuse reflection and diffuse transmission share the same recipe on opposite sides.
+    const Rgb tint = m.color_texture ? m.color * m.color_texture->lookup(sp.uv) : m.color;
+    const Rgb lobes[2] = {tint * m.diffuse, tint * m.transmission_color * m.translucent};
+    for (int side = 0; side < 2; ++side) {
+      const Rgb r = lobes[side];
+      if (r.is_black()) continue;
+      const Vec3 ng = side == 0 ? sp.geometric_normal : -sp.geometric_normal;
+      const Vec3 ns = side == 0 ? sp.shading_normal : -sp.shading_normal;
+      const Vec2 u_light = pixel_sampler_->get_2d(pixel, sample, dim + Dim::LightPoint);
+      const float u_select = pixel_sampler_->get_1d(pixel, sample, dim + Dim::LightSelect);
+      const Rgb direct = in_.lights.direct_lambert(sp.position, ng, ns, r, u_select, u_light, false, 1.0f, counts);
+      const uint64_t element = hash_combine(hash_combine(pixel, sample), depth * 2 + side);
+      const ObscuranceEstimate w = estimator_->estimate(sp.position, ng, ns, element, Dim::Obscurance);
+      counts.obscurance += w.rays;
+      const Rgb indirect = r * in_.ambient_intensity * w.w;
+      light += direct + indirect;
+      if (primary && side == 0) {
+        aovs[kObscurance] += w.w;
+        aovs[kDiffuse] += r;
+        aovs[kDirect] += direct;
+        aovs[kIndirect] += indirect;
+      } else if (primary) {
+        aovs[kDirect] += direct;
+        aovs[kIndirect] += indirect;
+      }
+    }
+    aovs[kFinal] += throughput * light;
+    if (!primary) aovs[kSpecular] += throughput * light;
+
+    // One continuation ray: a non-diffuse lobe chosen by its fraction, so rays do not multiply.
+    const float non_diffuse = m.specular + m.transparent;
+    if (non_diffuse <= 0) break;
+    const Vec3 wo = -ray.direction;
+    const float u_lobe = pixel_sampler_->get_1d(pixel, sample, dim + Dim::LobeChoice) * non_diffuse;
+    Vec3 dir;
+    if (u_lobe < m.specular) {
+      dir = reflect(wo, sp.shading_normal);
+      throughput *= m.specular_color * non_diffuse;
+    } else {
+      // Entering through the front face goes from air (1) into the material (ior).
+      const float eta = sp.front_face ? m.ior : 1.0f / m.ior;
+      const float cos_i = dot(wo, sp.shading_normal);
+      const float fresnel = fresnel_dielectric(cos_i, eta);
+      const float u_fresnel = pixel_sampler_->get_1d(pixel, sample, dim + Dim::RussianRoulette);
+      if (u_fresnel < fresnel || !refract(wo, sp.shading_normal, eta, &dir)) dir = reflect(wo, sp.shading_normal);
+      throughput *= m.transmission_color * non_diffuse;
+    }
+    if (throughput.is_black()) break;
+    ray = spawn_ray(sp.position, sp.geometric_normal, dir);
+    ++counts.specular;
+  }
+}
+
+}  // namespace obscura

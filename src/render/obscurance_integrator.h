@@ -1,0 +1,26 @@
+// Ray-traced obscurances (dissertation 6.1, fig. 6.1): at each diffuse hit, direct light by shadow
+// rays plus indirect light R(P) * IA * W(P) from Nobs obscurance rays; mirrors and glass are
+// followed recursively. AOVs: final, obscurance, diffuse, direct, indirect, specular.
+#pragma once
+
+#include <memory>
+
+#include "obscurance/estimator.h"
+#include "render/integrator.h"
+
+namespace obscura {
+
+class ObscuranceIntegrator final : public Integrator {
+ public:
+  explicit ObscuranceIntegrator(const IntegratorInputs& inputs);
+  std::vector<std::string> aov_names() const override;
+  void trace(const Ray& camera_ray, uint64_t pixel, uint32_t sample, Rgb* aovs, RayCounts& counts) const override;
+
+ private:
+  IntegratorInputs in_;
+  std::unique_ptr<Sampler> pixel_sampler_, obscurance_sampler_;
+  std::unique_ptr<Falloff> falloff_;
+  std::unique_ptr<ObscuranceEstimator> estimator_;
+};
+
+}  // namespace obscura

@@ -1,0 +1,87 @@
+#include "render/path_tracer.h"
+
+#include <algorithm>
+
+#include "core/frame.h"
+#include "render/dielectric.h"
+#include "sampling/warp.h"
+
+namespace obscura {
+
+namespace {
+constexpr float kInvPi = 0.318309886183791f;
+enum Aov { kFinal, kDirect, kIndirect };
+}  // namespace
+
+PathTracer::PathTracer(const IntegratorInputs& inputs)
+    : in_(inputs), sampler_(make_sampler(inputs.render.sampler, inputs.render.spp, inputs.render.seed)) {}
+
+void PathTracer::trace(const Ray& camera_ray, uint64_t pixel, uint32_t sample, Rgb* aovs, RayCounts& counts) const {
+  const RayScene& scene = in_.scene;
+  Ray ray = camera_ray;
+  Rgb beta(1.0f);
+  bool delta_bounce = true;  // camera rays and mirror/glass bounces cannot be light-sampled
+  float bsdf_pdf = 0;        // solid-angle pdf of the last diffuse bounce, for MIS
+  ++counts.camera;
+  auto add = [&](uint32_t depth, Rgb value) {
+    aovs[kFinal] += value;
+    aovs[depth <= 1 ? kDirect : kIndirect] += value;
+  };
+  for (uint32_t depth = 0; depth < in_.render.max_path_length; ++depth) {
+    Hit hit;
+    if (!scene.intersect(ray, &hit)) break;
+    const SurfacePoint sp = scene.surface(ray, hit);
+    const Material& m = scene.material(sp.material);
+    if (m.is_emissive() && sp.front_face) {
+      float weight = 1.0f;
+      if (!delta_bounce && in_.lights.has_area_lights()) {
+        const float cos_l = std::max(1e-7f, -dot(ray.direction, sp.geometric_normal));
+        const float light_pdf = in_.lights.pdf_area(sp.object, sp.triangle) * hit.t * hit.t / cos_l;
+        weight = power_heuristic(bsdf_pdf, light_pdf);
+      }
+      add(depth, beta * m.emission * weight);
+    }
+    const uint32_t dim = depth * Dim::kDimsPerBounce;
+    // Choose one lobe with probability equal to its fraction; the fraction then cancels.
+    const float u_lobe = sampler_->get_1d(pixel, sample, dim + Dim::LobeChoice);
+    const Vec3 wo = -ray.direction;
+    const Rgb tint = m.color_texture ? m.color * m.color_texture->lookup(sp.uv) : m.color;
+    Vec3 dir;
+    Rgb albedo;
+    if (u_lobe < m.diffuse + m.translucent) {
+      const bool transmit = u_lobe >= m.diffuse;
+      albedo = transmit ? tint * m.transmission_color : tint;
+      const Vec3 ng = transmit ? -sp.geometric_normal : sp.geometric_normal;
+      const Vec3 ns = transmit ? -sp.shading_normal : sp.shading_normal;
+      const Vec2 u_light = sampler_->get_2d(pixel, sample, dim + Dim::LightPoint);
+      const float u_select = sampler_->get_1d(pixel, sample, dim + Dim::LightSelect);
+      add(depth + 1, beta * in_.lights.direct_lambert(sp.position, ng, ns, albedo, u_select, u_light, true, 1.0f, counts));
+      const Vec3 local = cosine_hemisphere(sampler_->get_2d(pixel, sample, dim + Dim::BsdfDirection));
+      dir = Frame(ns).to_world(local);
+      if (dot(dir, ng) <= 0) break;  // below the true surface: the shading normal lied
+      bsdf_pdf = local.z * kInvPi;
+      delta_bounce = false;
+    } else if (u_lobe < m.diffuse + m.translucent + m.specular) {
+      albedo = m.specular_color;
+      dir = reflect(wo, sp.shading_normal);
+      delta_bounce = true;
+    } else if (u_lobe < m.diffuse + m.translucent + m.specular + m.transparent) {
+      albedo = m.transmission_color;
+      const float eta = sp.front_face ? m.ior : 1.0f / m.ior;
+      const float fresnel = fresnel_dielectric(dot(wo, sp.shading_normal), eta);
+      const float u_fresnel = sampler_->get_1d(pixel, sample, dim + Dim::BsdfDirection);
+      if (u_fresnel < fresnel || !refract(wo, sp.shading_normal, eta, &dir)) dir = reflect(wo, sp.shading_normal);
+      delta_bounce = true;
+    } else {
+      break;  // absorbed
+    }
+    // Russian roulette by the lobe's albedo keeps the throughput's scale.
+    const float survive = std::min(1.0f, albedo.max_component());
+    if (survive <= 0 || sampler_->get_1d(pixel, sample, dim + Dim::RussianRoulette) >= survive) break;
+    beta *= albedo / survive;
+    ray = spawn_ray(sp.position, sp.geometric_normal, dir);
+    ++counts.bounce;
+  }
+}
+
+}  // namespace obscura

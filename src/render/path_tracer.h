@@ -1,0 +1,25 @@
+// Reference path tracer on the same scene, materials and ray queries: next-event estimation with
+// multiple importance sampling against cosine BSDF sampling for area lights, one lobe chosen per
+// bounce by its fraction, Russian roulette by the chosen lobe's albedo.
+// AOVs: final, direct (emission and one-bounce light), indirect (the rest).
+#pragma once
+
+#include <memory>
+
+#include "render/integrator.h"
+#include "sampling/sampler.h"
+
+namespace obscura {
+
+class PathTracer final : public Integrator {
+ public:
+  explicit PathTracer(const IntegratorInputs& inputs);
+  std::vector<std::string> aov_names() const override { return {"final", "direct", "indirect"}; }
+  void trace(const Ray& camera_ray, uint64_t pixel, uint32_t sample, Rgb* aovs, RayCounts& counts) const override;
+
+ private:
+  IntegratorInputs in_;
+  std::unique_ptr<Sampler> sampler_;
+};
+
+}  // namespace obscura

@@ -1,0 +1,121 @@
+#include "render/render_job.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <chrono>
+#include <mutex>
+
+#include "core/error.h"
+#include "render/integrator.h"
+#include "render/light_set.h"
+#include "render/pinhole_camera.h"
+#include "sampling/sampler.h"
+
+namespace obscura {
+
+namespace {
+constexpr uint32_t kTileSize = 16;
+}
+
+float default_dmax(const Bounds3& bounds) {
+  if (bounds.empty()) return 1.0f;
+  const float extent = max_component(bounds.diagonal());
+  return extent > 0 ? 0.4f * extent : 1.0f;
+}
+
+AmbientTerm resolve_ambient(const Scene& scene, const ObscuranceSettings& settings) {
+  AmbientTerm a = compute_ambient(scene, settings.color_bleeding);
+  if (settings.average_reflectivity) {
+    a.average_reflectivity = *settings.average_reflectivity;
+    a.ambient_intensity = ambient_intensity(a.average_reflectivity, a.emitted, a.total_area, settings.color_bleeding);
+  }
+  if (settings.ambient_intensity) a.ambient_intensity = *settings.ambient_intensity;
+  return a;
+}
+
+RenderResult render_image(const RayScene& scene, const Camera& camera, const RenderSettings& render,
+                          const ObscuranceSettings& obscurance, Progress* progress) {
+  validate(render);
+  validate(obscurance);
+  const auto start = std::chrono::steady_clock::now();
+  const LightSet lights(scene);
+  const AmbientTerm ambient = resolve_ambient(scene.scene(), obscurance);
+  const IntegratorInputs inputs{scene,
+                                lights,
+                                render,
+                                obscurance,
+                                obscurance.dmax ? *obscurance.dmax : default_dmax(scene.bounds()),
+                                ambient.average_reflectivity,
+                                ambient.ambient_intensity};
+  const auto integrator = make_integrator(render.integrator, inputs);
+  const auto pixel_sampler = make_sampler(render.sampler, render.spp, render.seed);
+  const PinholeCamera pinhole(camera, render.width, render.height);
+
+  RenderResult result;
+  result.image = Image(static_cast<int>(render.width), static_cast<int>(render.height));
+  const std::vector<std::string> aov_names = integrator->aov_names();
+  for (const std::string& name : aov_names) result.image.add_layer(name);
+  const size_t aov_count = aov_names.size();
+
+  const uint32_t tiles_x = (render.width + kTileSize - 1) / kTileSize;
+  const uint32_t tiles_y = (render.height + kTileSize - 1) / kTileSize;
+  if (progress) progress->total = uint64_t(render.width) * render.height;
+  std::mutex merge;
+  RayCounts total_rays;
+  uint64_t dropped = 0;
+
+  auto render_tile = [&](uint32_t tile) {
+    if (progress && progress->cancel.load(std::memory_order_relaxed)) return;
+    const uint32_t x0 = (tile % tiles_x) * kTileSize, y0 = (tile / tiles_x) * kTileSize;
+    const uint32_t x1 = std::min(x0 + kTileSize, render.width), y1 = std::min(y0 + kTileSize, render.height);
+    RayCounts rays;
+    uint64_t tile_dropped = 0;
+    std::vector<Rgb> sum(aov_count), value(aov_count);
+    for (uint32_t y = y0; y < y1; ++y) {
+      for (uint32_t x = x0; x < x1; ++x) {
+        const uint64_t pixel = uint64_t(y) * render.width + x;
+        std::fill(sum.begin(), sum.end(), Rgb(0.0f));
+        uint32_t kept = 0;
+        for (uint32_t s = 0; s < render.spp; ++s) {
+          const Vec2 jitter = pixel_sampler->get_2d(pixel, s, Dim::PixelFilter);
+          const Ray ray = pinhole.generate(x + jitter.x, y + jitter.y);
+          std::fill(value.begin(), value.end(), Rgb(0.0f));
+          integrator->trace(ray, pixel, s, value.data(), rays);
+          bool finite = true;
+          for (const Rgb& v : value) finite = finite && v.is_finite();
+          if (!finite) {
+            ++tile_dropped;
+            continue;
+          }
+          for (size_t a = 0; a < aov_count; ++a) sum[a] += value[a];
+          ++kept;
+        }
+        const float inv = kept > 0 ? 1.0f / kept : 0.0f;
+        for (size_t a = 0; a < aov_count; ++a) result.image.at(static_cast<int>(a), x, y) = sum[a] * inv;
+      }
+    }
+    if (progress) {
+      progress->done += uint64_t(x1 - x0) * (y1 - y0);
+      progress->rays += rays.total();
+    }
+    std::lock_guard<std::mutex> lock(merge);
+    total_rays += rays;
+    dropped += tile_dropped;
+  };
+
+  tbb::task_arena arena(render.threads > 0 ? static_cast<int>(render.threads) : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<uint32_t>(0, tiles_x * tiles_y, 1), [&](const tbb::blocked_range<uint32_t>& r) {
+      for (uint32_t t = r.begin(); t != r.end(); ++t) render_tile(t);
+    });
+  });
+  if (progress && progress->cancel) throw Cancelled();
+  result.rays = total_rays;
+  result.dropped_samples = dropped;
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace obscura

@@ -1,0 +1,37 @@
+// Orchestrates one render: resolves the ambient term and dmax, splits the image into tiles, runs
+// them on the thread pool, reports progress, and gathers AOVs and ray counts. Pixel values depend
+// only on (seed, pixel, sample index), never on the thread count or tile order.
+#pragma once
+
+#include <optional>
+
+#include "accel/ray_scene.h"
+#include "core/progress.h"
+#include "image/image.h"
+#include "obscurance/ambient.h"
+#include "render/ray_counts.h"
+#include "render/settings.h"
+
+namespace obscura {
+
+struct RenderResult {
+  Image image;  // one layer per AOV, "final" first
+  RayCounts rays;
+  double seconds = 0;
+  uint64_t dropped_samples = 0;  // samples whose value was NaN or infinite, left out of the average
+};
+
+// dmax used when the user gives none: 0.4 of the scene's largest extent (the dissertation finds a
+// quarter to a half of the scene's size best, 4.3).
+float default_dmax(const Bounds3& bounds);
+
+// Rave and IA as the render will use them: computed from the scene (eq. 3.3/3.4/4.2) unless the
+// settings override them.
+AmbientTerm resolve_ambient(const Scene& scene, const ObscuranceSettings& settings);
+
+// Renders `scene` from `camera`. `progress` may be null; if its cancel flag is set the job stops
+// and throws Cancelled.
+RenderResult render_image(const RayScene& scene, const Camera& camera, const RenderSettings& render,
+                          const ObscuranceSettings& obscurance, Progress* progress);
+
+}  // namespace obscura

@@ -1,0 +1,103 @@
+#include "render/settings.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.h"
+#include "core/json_keys.h"
+#include "obscurance/falloff.h"
+#include "render/integrator.h"
+#include "sampling/sampler.h"
+
+namespace obscura {
+
+namespace {
+
+template <typename T>
+T get(const nlohmann::json& j, const std::string& key, const std::string& path, const std::string& file) {
+  try {
+    return j.at(key).get<T>();
+  } catch (const nlohmann::json::exception&) {
+    throw InputError(file, "key " + path + "/" + key, "wrong type");
+  }
+}
+
+Rgb get_rgb(const nlohmann::json& j, const std::string& key, const std::string& path, const std::string& file) {
+  const nlohmann::json& v = j.at(key);
+  if (v.is_number()) return Rgb(v.get<float>());
+  if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number())
+    throw InputError(file, "key " + path + "/" + key, "expected a number or [r, g, b]");
+  const Rgb c(v[0].get<float>(), v[1].get<float>(), v[2].get<float>());
+  if (!c.is_finite() || c.r < 0 || c.g < 0 || c.b < 0)
+    throw InputError(file, "key " + path + "/" + key, "colour components must be finite and >= 0");
+  return c;
+}
+
+nlohmann::json rgb_json(Rgb c) { return nlohmann::json::array({c.r, c.g, c.b}); }
+
+}  // namespace
+
+void read_settings(const nlohmann::json& j, const std::string& path, const std::string& file, ObscuranceSettings& s) {
+  check_known_keys(j, path,
+                   {"rays", "dmax", "rho", "color_bleeding", "average_reflectivity", "ambient_intensity"}, file);
+  if (j.contains("rays")) s.rays = get<uint32_t>(j, "rays", path, file);
+  if (j.contains("dmax")) s.dmax = get<float>(j, "dmax", path, file);
+  if (j.contains("rho")) s.rho = get<std::string>(j, "rho", path, file);
+  if (j.contains("color_bleeding")) s.color_bleeding = get<bool>(j, "color_bleeding", path, file);
+  if (j.contains("average_reflectivity")) s.average_reflectivity = get_rgb(j, "average_reflectivity", path, file);
+  if (j.contains("ambient_intensity")) s.ambient_intensity = get_rgb(j, "ambient_intensity", path, file);
+}
+
+void read_settings(const nlohmann::json& j, const std::string& path, const std::string& file, RenderSettings& s) {
+  check_known_keys(j, path,
+                   {"integrator", "width", "height", "spp", "sampler", "seed", "threads", "max_depth", "max_path_length",
+                    "ao_distance"},
+                   file);
+  if (j.contains("integrator")) s.integrator = get<std::string>(j, "integrator", path, file);
+  if (j.contains("width")) s.width = get<uint32_t>(j, "width", path, file);
+  if (j.contains("height")) s.height = get<uint32_t>(j, "height", path, file);
+  if (j.contains("spp")) s.spp = get<uint32_t>(j, "spp", path, file);
+  if (j.contains("sampler")) s.sampler = get<std::string>(j, "sampler", path, file);
+  if (j.contains("seed")) s.seed = get<uint64_t>(j, "seed", path, file);
+  if (j.contains("threads")) s.threads = get<uint32_t>(j, "threads", path, file);
+  if (j.contains("max_depth")) s.max_depth = get<uint32_t>(j, "max_depth", path, file);
+  if (j.contains("max_path_length")) s.max_path_length = get<uint32_t>(j, "max_path_length", path, file);
+  if (j.contains("ao_distance")) s.ao_distance = get<float>(j, "ao_distance", path, file);
+}
+
+nlohmann::json to_json(const ObscuranceSettings& s) {
+  nlohmann::json j = {{"rays", s.rays}, {"rho", s.rho}, {"color_bleeding", s.color_bleeding}};
+  if (s.dmax) j["dmax"] = *s.dmax;
+  if (s.average_reflectivity) j["average_reflectivity"] = rgb_json(*s.average_reflectivity);
+  if (s.ambient_intensity) j["ambient_intensity"] = rgb_json(*s.ambient_intensity);
+  return j;
+}
+
+nlohmann::json to_json(const RenderSettings& s) {
+  return {{"integrator", s.integrator}, {"width", s.width},     {"height", s.height},
+          {"spp", s.spp},               {"sampler", s.sampler}, {"seed", s.seed},
+          {"threads", s.threads},       {"max_depth", s.max_depth}, {"max_path_length", s.max_path_length},
+          {"ao_distance", s.ao_distance}};
+}
+
+void validate(const ObscuranceSettings& s) {
+  if (s.rays == 0) throw InputError("", "obs-rays", "must be at least 1");
+  if (s.dmax && !(std::isfinite(*s.dmax) && *s.dmax > 0)) throw InputError("", "dmax", "must be a positive number");
+  make_falloff(s.rho);  // throws with the list of names
+}
+
+void validate(const RenderSettings& s) {
+  const auto names = integrator_names();
+  if (std::find(names.begin(), names.end(), s.integrator) == names.end())
+    throw InputError("", "integrator", "unknown integrator '" + s.integrator + "' (choose obscurance, pathtrace, ao)");
+  if (s.width == 0 || s.height == 0 || s.width > 32768 || s.height > 32768)
+    throw InputError("", "width/height", "must be between 1 and 32768");
+  if (s.spp == 0) throw InputError("", "spp", "must be at least 1");
+  if (s.max_depth == 0 || s.max_depth > 1024) throw InputError("", "max_depth", "must be between 1 and 1024");
+  if (s.max_path_length == 0 || s.max_path_length > 65536)
+    throw InputError("", "max_path_length", "must be between 1 and 65536");
+  if (!(s.ao_distance >= 0)) throw InputError("", "ao_distance", "must be >= 0");
+  make_sampler(s.sampler, 1, 0);  // throws with the list of names
+}
+
+}  // namespace obscura

@@ -1,0 +1,46 @@
+// Plain settings structs for rendering, each readable from and writable to JSON so any run can be
+// written out and replayed. Defaults are documented here and in the README.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "core/rgb.h"
+
+namespace obscura {
+
+struct ObscuranceSettings {
+  uint32_t rays = 5;               // obscurance rays per hit (Nobs); the dissertation uses 5
+  std::optional<float> dmax;       // unset: 0.4 x the largest extent of the scene's bounds (4.3)
+  std::string rho = "sqrt";        // sqrt | exp | step | linear
+  bool color_bleeding = true;      // eq. 4.1 (on) or eq. 3.1 (off)
+  std::optional<Rgb> average_reflectivity;  // override Rave (eq. 3.4)
+  std::optional<Rgb> ambient_intensity;     // override IA (eq. 3.3 / 4.2)
+};
+
+struct RenderSettings {
+  std::string integrator = "obscurance";  // obscurance | pathtrace | ao
+  uint32_t width = 800, height = 600;
+  uint32_t spp = 8;                 // primary samples per pixel
+  std::string sampler = "halton";   // random | systematic | stratified | halton
+  uint64_t seed = 0;
+  uint32_t threads = 0;             // 0 = all cores
+  uint32_t max_depth = 6;           // specular recursion depth of the obscurance integrator (6.1)
+  uint32_t max_path_length = 256;   // path tracer's safety cap; Russian roulette ends paths first
+  float ao_distance = 0;            // ao integrator's maxdistance; 0 = use dmax
+};
+
+// Strict: unknown keys throw InputError naming `file` and the key path under `path`.
+void read_settings(const nlohmann::json& j, const std::string& path, const std::string& file, ObscuranceSettings& s);
+void read_settings(const nlohmann::json& j, const std::string& path, const std::string& file, RenderSettings& s);
+nlohmann::json to_json(const ObscuranceSettings& s);
+nlohmann::json to_json(const RenderSettings& s);
+
+// Validates ranges (spp > 0, dmax > 0, names known); throws InputError naming the setting.
+void validate(const ObscuranceSettings& s);
+void validate(const RenderSettings& s);
+
+}  // namespace obscura
