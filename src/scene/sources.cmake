@@ -1,1 +1,2 @@
 list(APPEND OBSCURA_SOURCES)
+list(APPEND OBSCURA_SOURCES src/scene/mesh_import.cpp)

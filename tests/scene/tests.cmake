@@ -1,0 +1,1 @@
+obscura_test(mesh_import_tests scene/mesh_import_test.cpp)
