@@ -1,3 +1,4 @@
 list(APPEND OBSCURA_SOURCES
+  src/geometry/primitives.cpp
   src/geometry/triangle_mesh.cpp
 )

@@ -1,2 +1,8 @@
 list(APPEND OBSCURA_SOURCES)
 list(APPEND OBSCURA_SOURCES src/scene/mesh_import.cpp)
+list(APPEND OBSCURA_SOURCES
+  src/scene/auto_camera.cpp
+  src/scene/builtin_scenes.cpp
+  src/scene/scene_json.cpp
+  src/scene/scene_loader.cpp
+)

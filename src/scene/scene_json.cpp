@@ -1,0 +1,570 @@
+#include "scene/scene_json.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <map>
+#include <sstream>
+#include <vector>
+
+#include "core/error.h"
+#include "core/json_keys.h"
+#include "geometry/primitives.h"
+#include "image/texture.h"
+#include "scene/mesh_import.h"
+
+namespace obscura {
+namespace {
+
+using nlohmann::json;
+
+// ---------------------------------------------------------------------------------------------
+// Syntax: a SAX handler that builds the document, rejects duplicate keys and turns the parser's
+// byte offset into a line and column.
+
+std::string escape_pointer_token(const std::string& key) {
+  std::string out;
+  for (char c : key) {
+    if (c == '~') out += "~0";
+    else if (c == '/') out += "~1";
+    else out += c;
+  }
+  return out;
+}
+
+std::string child(const std::string& path, const std::string& key) { return path + "/" + escape_pointer_token(key); }
+std::string child(const std::string& path, size_t index) { return path + "/" + std::to_string(index); }
+
+std::string line_and_column(const std::string& text, size_t byte_position) {
+  // nlohmann reports the 1-based count of bytes read, the last of which is the offending one.
+  const size_t offset = std::min(byte_position == 0 ? 0 : byte_position - 1, text.size());
+  size_t line = 1, line_start = 0;
+  for (size_t i = 0; i < offset; ++i)
+    if (text[i] == '\n') ++line, line_start = i + 1;
+  return "line " + std::to_string(line) + ", column " + std::to_string(offset - line_start + 1);
+}
+
+class DocumentBuilder {
+ public:
+  DocumentBuilder(const std::string& text, const std::string& file) : text_(text), file_(file) {}
+  json take() { return std::move(root_); }
+
+  bool null() { return put(nullptr); }
+  bool boolean(bool v) { return put(v); }
+  bool number_integer(json::number_integer_t v) { return put(v); }
+  bool number_unsigned(json::number_unsigned_t v) { return put(v); }
+  bool number_float(json::number_float_t v, const json::string_t&) { return put(v); }
+  bool string(json::string_t& v) { return put(std::move(v)); }
+  bool binary(json::binary_t&) { return false; }  // only binary formats (CBOR, ...) produce these
+  bool start_object(std::size_t) {
+    stack_.push_back({insert(json::object()), {}});
+    return true;
+  }
+  bool key(json::string_t& k) {
+    Frame& top = stack_.back();
+    top.key = k;
+    if (top.value->contains(k)) throw InputError(file_, "key " + path(), "duplicate key '" + k + "'");
+    return true;
+  }
+  bool end_object() { return pop(); }
+  bool start_array(std::size_t) {
+    stack_.push_back({insert(json::array()), {}});
+    return true;
+  }
+  bool end_array() { return pop(); }
+  bool parse_error(std::size_t position, const std::string&, const json::exception& ex) {
+    // "[json.exception.parse_error.101] parse error at line 1, column 2: syntax error ..." -> the
+    // part after the location, which we compute ourselves from the byte offset.
+    std::string message = ex.what();
+    if (const size_t bracket = message.find("] "); bracket != std::string::npos) message = message.substr(bracket + 2);
+    if (message.rfind("parse error", 0) == 0)
+      if (const size_t colon = message.find(": "); colon != std::string::npos) message = message.substr(colon + 2);
+    if (ex.id == 406) message += " (numbers must be finite)";
+    throw InputError(file_, line_and_column(text_, position), "JSON " + message);
+  }
+
+ private:
+  struct Frame {
+    json* value;
+    std::string key;  // the key being read, in an object
+  };
+  std::string path() const {
+    std::string p;
+    for (const Frame& f : stack_)
+      p = f.value->is_object() ? child(p, f.key) : child(p, f.value->empty() ? 0 : f.value->size() - 1);
+    return p;
+  }
+  json* insert(json v) {
+    if (stack_.empty()) {
+      root_ = std::move(v);
+      return &root_;
+    }
+    json& parent = *stack_.back().value;
+    if (parent.is_object()) {
+      json& slot = parent[stack_.back().key];
+      slot = std::move(v);
+      return &slot;
+    }
+    parent.push_back(std::move(v));
+    return &parent.back();
+  }
+  bool put(json v) {
+    insert(std::move(v));
+    return true;
+  }
+  bool pop() {
+    stack_.pop_back();
+    return true;
+  }
+  const std::string& text_;
+  const std::string& file_;
+  json root_;
+  std::vector<Frame> stack_;
+};
+
+json parse_document(const std::string& text, const std::string& file) {
+  DocumentBuilder builder(text, file);
+  json::sax_parse(text, &builder);
+  return builder.take();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Schema.
+
+class SceneReader {
+ public:
+  SceneReader(const std::string& file, std::filesystem::path base_dir, Scene& scene)
+      : file_(file), base_dir_(std::move(base_dir)), scene_(scene) {}
+
+  void read(const json& root) {
+    if (!root.is_object()) fail("", "expected a JSON object at the top level, got " + std::string(root.type_name()));
+    read_version(root);
+    check_known_keys(root, "", {"version", "camera", "materials", "objects", "lights", "render", "obscurance"}, file_);
+    if (const json* j = find(root, "materials")) read_materials(*j, "/materials");
+    if (const json* j = find(root, "camera")) read_camera(*j, "/camera");
+    if (const json* j = find(root, "objects")) {
+      expect_array(*j, "/objects");
+      for (size_t i = 0; i < j->size(); ++i) read_object((*j)[i], child("/objects", i));
+    }
+    if (const json* j = find(root, "lights")) {
+      expect_array(*j, "/lights");
+      for (size_t i = 0; i < j->size(); ++i) read_light((*j)[i], child("/lights", i));
+    }
+    for (const char* block : {"render", "obscurance"}) {
+      if (const json* j = find(root, block)) {
+        expect_object(*j, std::string("/") + block);
+        scene_.settings[block] = *j;
+      }
+    }
+    for (const auto& [name, def] : material_defs_)
+      if (!material_index_.count(name)) scene_.warnings.add("materials defined but not used", file_ + " " + name);
+    if (scene_.triangle_count() == 0) throw InputError(file_, "", "scene has no geometry");
+    if (scene_.materials.empty()) default_material();
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& path, const std::string& message) const {
+    throw InputError(file_, "key " + (path.empty() ? "/" : path), message);
+  }
+  static const json* find(const json& object, const char* key) {
+    const auto it = object.find(key);
+    return it == object.end() ? nullptr : &*it;
+  }
+  const json& require(const json& object, const std::string& path, const char* key) const {
+    const json* j = find(object, key);
+    if (!j) fail(child(path, key), std::string("missing required key '") + key + "'");
+    return *j;
+  }
+  void expect_object(const json& j, const std::string& path) const {
+    if (!j.is_object()) fail(path, "expected an object, got " + std::string(j.type_name()));
+  }
+  void expect_array(const json& j, const std::string& path) const {
+    if (!j.is_array()) fail(path, "expected an array, got " + std::string(j.type_name()));
+  }
+
+  double number(const json& j, const std::string& path) const {
+    if (!j.is_number()) fail(path, "expected a number, got " + std::string(j.type_name()));
+    const double v = j.get<double>();
+    if (!std::isfinite(v)) fail(path, "number must be finite");
+    return v;
+  }
+  float number_in(const json& j, const std::string& path, double lo, double hi, bool open_lo, bool open_hi) const {
+    const double v = number(j, path);
+    if ((open_lo ? v <= lo : v < lo) || (open_hi ? v >= hi : v > hi)) {
+      std::ostringstream range;
+      range << (open_lo ? "(" : "[") << lo << ", " << hi << (open_hi ? ")" : "]");
+      std::ostringstream got;
+      got << v;
+      fail(path, "value " + got.str() + " is outside " + range.str());
+    }
+    return static_cast<float>(v);
+  }
+  float positive(const json& j, const std::string& path) const {
+    const double v = number(j, path);
+    if (!(v > 0)) fail(path, "must be > 0");
+    return static_cast<float>(v);
+  }
+  int64_t integer(const json& j, const std::string& path) const {
+    if (!j.is_number_integer()) fail(path, "expected an integer, got " + std::string(j.is_number() ? "a fraction" : j.type_name()));
+    if (j.is_number_unsigned() && j.get<uint64_t>() > static_cast<uint64_t>(INT64_MAX)) fail(path, "integer too large");
+    return j.get<int64_t>();
+  }
+  bool boolean(const json& j, const std::string& path) const {
+    if (!j.is_boolean()) fail(path, "expected true or false, got " + std::string(j.type_name()));
+    return j.get<bool>();
+  }
+  const std::string& string(const json& j, const std::string& path) const {
+    if (!j.is_string()) fail(path, "expected a string, got " + std::string(j.type_name()));
+    return j.get_ref<const std::string&>();
+  }
+  std::vector<double> numbers(const json& j, const std::string& path, std::initializer_list<size_t> sizes) const {
+    std::string expected;
+    for (size_t n : sizes) expected += (expected.empty() ? "" : " or ") + std::to_string(n);
+    if (!j.is_array()) fail(path, "expected an array of " + expected + " numbers, got " + std::string(j.type_name()));
+    bool size_ok = false;
+    for (size_t n : sizes) size_ok = size_ok || j.size() == n;
+    if (!size_ok)
+      fail(path, "expected an array of " + expected + " numbers, got " + std::to_string(j.size()) + " element" +
+                     (j.size() == 1 ? "" : "s"));
+    std::vector<double> out;
+    for (size_t i = 0; i < j.size(); ++i) out.push_back(number(j[i], child(path, i)));
+    return out;
+  }
+  Vec3 vec3(const json& j, const std::string& path) const {
+    const auto v = numbers(j, path, {3});
+    return {static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2])};
+  }
+  Vec3 direction(const json& j, const std::string& path) const {
+    const Vec3 v = vec3(j, path);
+    if (!(length(v) > 0)) fail(path, "direction must not be zero");
+    return normalize(v);
+  }
+  // Colours (reflectances, radiances, intensities): finite and >= 0.
+  Rgb color(const json& j, const std::string& path) const {
+    const auto v = numbers(j, path, {3});
+    for (size_t i = 0; i < 3; ++i)
+      if (v[i] < 0) fail(child(path, i), "colour components must be >= 0");
+    return {static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2])};
+  }
+  Rgb reflectance(const json& j, const std::string& path) {
+    const Rgb c = color(j, path);
+    if (c.max_component() > 1) scene_.warnings.add("reflectances above 1 (not energy conserving)", file_ + " " + path);
+    return c;
+  }
+  std::filesystem::path existing_file(const json& j, const std::string& path, const char* what) const {
+    const std::string& name = string(j, path);
+    if (name.empty()) fail(path, std::string(what) + " file name is empty");
+    std::filesystem::path p(name);
+    if (p.is_relative()) p = base_dir_ / p;
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(p, ec))
+      fail(path, std::string(what) + " file not found: " + p.string());
+    return p;
+  }
+
+  void read_version(const json& root) const {
+    const int64_t version = integer(require(root, "", "version"), "/version");
+    if (version != kSceneFormatVersion)
+      fail("/version", "unsupported version " + std::to_string(version) + " (this build reads " +
+                           std::to_string(kSceneFormatVersion) + ")");
+  }
+
+  void read_camera(const json& j, const std::string& path) {
+    check_known_keys(j, path, {"position", "look_at", "up", "fov"}, file_);
+    Camera c;
+    c.position = vec3(require(j, path, "position"), child(path, "position"));
+    c.look_at = vec3(require(j, path, "look_at"), child(path, "look_at"));
+    if (const json* up = find(j, "up")) c.up = direction(*up, child(path, "up"));
+    if (const json* fov = find(j, "fov")) c.fov_degrees = number_in(*fov, child(path, "fov"), 0, 180, true, true);
+    const Vec3 view = c.look_at - c.position;
+    if (!(length(view) > 0)) fail(child(path, "look_at"), "look_at must differ from position");
+    if (!(length(cross(normalize(view), normalize(c.up))) > 1e-4f))
+      fail(child(path, "up"), "up must not be parallel to the view direction");
+    scene_.camera = c;
+  }
+
+  void read_materials(const json& j, const std::string& path) {
+    expect_object(j, path);
+    for (const auto& item : j.items()) material_defs_[item.key()] = read_material(item.value(), child(path, item.key()), item.key());
+  }
+
+  Material read_material(const json& j, const std::string& path, const std::string& name) {
+    check_known_keys(j, path,
+                     {"color", "texture", "diffuse", "specular", "transparent", "translucent", "specular_color",
+                      "transmission_color", "ior", "emission", "two_sided"},
+                     file_);
+    Material m;
+    m.name = name;
+    if (const json* v = find(j, "color")) m.color = reflectance(*v, child(path, "color"));
+    if (const json* v = find(j, "texture")) {
+      const std::string key = child(path, "texture");
+      const std::filesystem::path file = existing_file(*v, key, "texture");
+      try {
+        m.color_texture = std::make_shared<const Texture>(load_texture(file.string()));
+      } catch (const InputError& e) {
+        fail(key, e.what());
+      }
+    }
+    const auto fraction = [&](const char* key, float& out) {
+      if (const json* v = find(j, key)) out = number_in(*v, child(path, key), 0, 1, false, false);
+    };
+    fraction("specular", m.specular);
+    fraction("transparent", m.transparent);
+    fraction("translucent", m.translucent);
+    const float others = m.specular + m.transparent + m.translucent;
+    if (find(j, "diffuse")) {
+      fraction("diffuse", m.diffuse);
+    } else {
+      m.diffuse = std::max(0.0f, 1.0f - others);
+    }
+    if (m.diffuse + others > 1 + 1e-6) {
+      std::ostringstream s;
+      s << "lobe fractions diffuse + specular + transparent + translucent sum to " << (m.diffuse + others)
+        << " (at most 1 allowed)";
+      fail(path, s.str());
+    }
+    if (const json* v = find(j, "specular_color")) m.specular_color = reflectance(*v, child(path, "specular_color"));
+    if (const json* v = find(j, "transmission_color"))
+      m.transmission_color = reflectance(*v, child(path, "transmission_color"));
+    if (const json* v = find(j, "ior")) m.ior = positive(*v, child(path, "ior"));
+    if (const json* v = find(j, "emission")) m.emission = color(*v, child(path, "emission"));
+    if (const json* v = find(j, "two_sided")) m.two_sided = boolean(*v, child(path, "two_sided"));
+    return m;
+  }
+
+  // Index in scene.materials of a material named in the file, added on first use.
+  uint32_t material_reference(const json& j, const std::string& path) {
+    const std::string& name = string(j, path);
+    if (const auto it = material_index_.find(name); it != material_index_.end()) return it->second;
+    const auto def = material_defs_.find(name);
+    if (def == material_defs_.end()) {
+      std::string known, best;
+      size_t best_distance = 3;
+      for (const auto& [n, m] : material_defs_) {
+        known += (known.empty() ? "" : ", ") + n;
+        if (const size_t d = edit_distance(name, n); d < best_distance) best_distance = d, best = n;
+      }
+      fail(path, "unknown material '" + name + "'" + (best.empty() ? "" : " (did you mean '" + best + "'?)") +
+                     (known.empty() ? "; no materials are defined" : "; known materials: " + known));
+    }
+    const uint32_t index = scene_.add_material(def->second);
+    material_index_[name] = index;
+    return index;
+  }
+
+  uint32_t default_material() {
+    if (!default_material_) {
+      Material m;
+      m.name = "default";
+      m.color = Rgb(0.8f);
+      default_material_ = scene_.add_material(std::move(m));
+    }
+    return *default_material_;
+  }
+
+  // ---- transforms
+
+  Transform read_transform(const json& j, const std::string& path) const {
+    if (!j.is_array()) return read_transform_step(j, path);
+    Transform t;
+    for (size_t i = 0; i < j.size(); ++i) t = read_transform_step(j[i], child(path, i)) * t;  // listed order
+    return t;
+  }
+
+  // One step: scale, then the rotations in list order, then translate; or a matrix on its own.
+  Transform read_transform_step(const json& j, const std::string& path) const {
+    check_known_keys(j, path, {"translate", "rotate", "scale", "matrix"}, file_);
+    if (const json* m = find(j, "matrix")) {
+      if (j.size() > 1)
+        fail(child(path, "matrix"),
+             "'matrix' cannot be combined with translate, rotate or scale in one transform (use a list of transforms)");
+      return read_matrix(*m, child(path, "matrix"));
+    }
+    Transform t;
+    if (const json* s = find(j, "scale")) {
+      const std::string key = child(path, "scale");
+      Vec3 v;
+      if (s->is_array()) v = vec3(*s, key);
+      else v = Vec3(1, 1, 1) * static_cast<float>(number(*s, key));
+      if (v.x == 0 || v.y == 0 || v.z == 0) fail(key, "scale must not be zero");
+      t = Transform::scale(v);
+    }
+    if (const json* r = find(j, "rotate")) {
+      const std::string key = child(path, "rotate");
+      if (r->is_array()) {
+        for (size_t i = 0; i < r->size(); ++i) t = read_rotation((*r)[i], child(key, i)) * t;
+      } else {
+        t = read_rotation(*r, key) * t;
+      }
+    }
+    if (const json* tr = find(j, "translate")) t = Transform::translate(vec3(*tr, child(path, "translate"))) * t;
+    return t;
+  }
+
+  Transform read_rotation(const json& j, const std::string& path) const {
+    check_known_keys(j, path, {"angle", "axis"}, file_);
+    const float angle = static_cast<float>(number(require(j, path, "angle"), child(path, "angle")));
+    const Vec3 axis = direction(require(j, path, "axis"), child(path, "axis"));
+    return Transform::rotate(angle, axis);
+  }
+
+  Transform read_matrix(const json& j, const std::string& path) const {
+    const auto v = numbers(j, path, {12, 16});
+    if (v.size() == 16 && (v[12] != 0 || v[13] != 0 || v[14] != 0 || v[15] != 1))
+      fail(path, "the last row of a 4x4 matrix must be 0 0 0 1 (projective transforms are not supported)");
+    std::array<std::array<float, 4>, 3> rows{};
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 4; ++c) rows[r][c] = static_cast<float>(v[4 * r + c]);
+    const Transform t = Transform::from_rows(rows);
+    const Vec3 c0(t.at(0, 0), t.at(1, 0), t.at(2, 0)), c1(t.at(0, 1), t.at(1, 1), t.at(2, 1)),
+        c2(t.at(0, 2), t.at(1, 2), t.at(2, 2));
+    const float det = dot(c0, cross(c1, c2));
+    const float scale = length(c0) * length(c1) * length(c2);
+    if (!(std::fabs(det) > 1e-9f * scale)) fail(path, "matrix is singular");
+    return t;
+  }
+
+  // ---- shapes
+
+  TriangleMesh read_quad(const json& j, const std::string& path) const {
+    check_known_keys(j, path, {"corner", "edge_u", "edge_v"}, file_);
+    const Vec3 corner = vec3(require(j, path, "corner"), child(path, "corner"));
+    const Vec3 u = vec3(require(j, path, "edge_u"), child(path, "edge_u"));
+    const Vec3 v = vec3(require(j, path, "edge_v"), child(path, "edge_v"));
+    const float area = length(cross(u, v));
+    if (!(area > 1e-6f * dot(u, u)) || !(area > 1e-6f * dot(v, v)) || !(area > 0))
+      fail(path, "zero-area quad (edge_u and edge_v must be non-zero and not parallel)");
+    return make_quad(corner, u, v);
+  }
+
+  TriangleMesh read_box(const json& j, const std::string& path) const {
+    check_known_keys(j, path, {"min", "max"}, file_);
+    const Vec3 lo = vec3(require(j, path, "min"), child(path, "min"));
+    const Vec3 hi = vec3(require(j, path, "max"), child(path, "max"));
+    if (!(lo.x < hi.x && lo.y < hi.y && lo.z < hi.z)) fail(child(path, "max"), "box max must exceed min on every axis");
+    return make_box(lo, hi);
+  }
+
+  TriangleMesh read_sphere(const json& j, const std::string& path) const {
+    check_known_keys(j, path, {"center", "radius", "segments", "inward"}, file_);
+    const Vec3 center = vec3(require(j, path, "center"), child(path, "center"));
+    const float radius = positive(require(j, path, "radius"), child(path, "radius"));
+    int64_t segments = 64;
+    if (const json* s = find(j, "segments")) {
+      segments = integer(*s, child(path, "segments"));
+      if (segments < 4 || segments > 8192) fail(child(path, "segments"), "segments must be in [4, 8192]");
+    }
+    const bool inward = find(j, "inward") ? boolean(j["inward"], child(path, "inward")) : false;
+    const int lon = static_cast<int>(segments);
+    return make_sphere(center, radius, lon, std::max(2, lon / 2), inward);
+  }
+
+  void read_object(const json& j, const std::string& path) {
+    check_known_keys(j, path, {"name", "material", "transform", "mesh", "quad", "box", "sphere"}, file_);
+    std::vector<std::string> kinds;
+    for (const char* k : {"mesh", "quad", "box", "sphere"})
+      if (find(j, k)) kinds.push_back(k);
+    if (kinds.size() != 1)
+      fail(path, kinds.empty() ? "object needs one of the keys mesh, quad, box, sphere"
+                               : "object has both '" + kinds[0] + "' and '" + kinds[1] +
+                                     "' (exactly one of mesh, quad, box, sphere allowed)");
+    const std::string& kind = kinds[0];
+    const std::string kind_path = child(path, kind);
+    std::string name;
+    if (const json* n = find(j, "name")) name = string(*n, child(path, "name"));
+    Transform transform;
+    if (const json* t = find(j, "transform")) transform = read_transform(*t, child(path, "transform"));
+
+    if (kind == "mesh") {
+      const std::filesystem::path file = existing_file(j["mesh"], kind_path, "mesh");
+      MeshImportOptions options;
+      options.transform = transform;
+      if (const json* m = find(j, "material")) options.material_override = material_reference(*m, child(path, "material"));
+      const size_t first = scene_.objects.size();
+      const size_t added = import_mesh_file(file.string(), options, scene_);
+      if (added == 0) scene_.warnings.add("mesh files without usable geometry", file.string());
+      if (!name.empty()) {
+        for (size_t i = first; i < scene_.objects.size(); ++i)
+          scene_.objects[i].name = added == 1 ? name : name + "/" + scene_.objects[i].name;
+      }
+      return;
+    }
+
+    SceneObject object;
+    object.name = name.empty() ? kind + " " + path : name;
+    if (kind == "quad") object.mesh = read_quad(j[kind], kind_path);
+    else if (kind == "box") object.mesh = read_box(j[kind], kind_path);
+    else object.mesh = read_sphere(j[kind], kind_path);
+    object.material = find(j, "material") ? material_reference(j["material"], child(path, "material")) : default_material();
+    object.mesh.apply(transform);
+    clean_mesh(object.mesh, file_ + " " + path, scene_.warnings);
+    scene_.objects.push_back(std::move(object));
+  }
+
+  // ---- lights
+
+  void read_light(const json& j, const std::string& path) {
+    expect_object(j, path);
+    const std::string& type = string(require(j, path, "type"), child(path, "type"));
+    if (type == "point") {
+      check_known_keys(j, path, {"type", "position", "intensity"}, file_);
+      PointLight l;
+      l.position = vec3(require(j, path, "position"), child(path, "position"));
+      l.intensity = color(require(j, path, "intensity"), child(path, "intensity"));
+      scene_.point_lights.push_back(l);
+    } else if (type == "directional") {
+      check_known_keys(j, path, {"type", "direction", "irradiance"}, file_);
+      DirectionalLight l;
+      l.direction = direction(require(j, path, "direction"), child(path, "direction"));
+      l.irradiance = color(require(j, path, "irradiance"), child(path, "irradiance"));
+      scene_.directional_lights.push_back(l);
+    } else if (type == "area") {
+      check_known_keys(j, path, {"type", "name", "quad", "emission", "color"}, file_);
+      SceneObject object;
+      object.name = find(j, "name") ? string(j["name"], child(path, "name")) : "area light " + path;
+      object.mesh = read_quad(require(j, path, "quad"), child(path, "quad"));
+      Material m;
+      m.name = object.name;
+      m.color = find(j, "color") ? reflectance(j["color"], child(path, "color")) : Rgb(0.0f);
+      m.emission = color(require(j, path, "emission"), child(path, "emission"));
+      if (m.emission.is_black()) scene_.warnings.add("area lights with zero emission", file_ + " " + path);
+      object.material = scene_.add_material(std::move(m));
+      scene_.objects.push_back(std::move(object));
+    } else {
+      fail(child(path, "type"), "unknown light type '" + type + "' (expected one of: point, directional, area)");
+    }
+  }
+
+  const std::string& file_;
+  std::filesystem::path base_dir_;
+  Scene& scene_;
+  std::map<std::string, Material> material_defs_;
+  std::map<std::string, uint32_t> material_index_;
+  std::optional<uint32_t> default_material_;
+};
+
+}  // namespace
+
+Scene parse_scene_json_text(const std::string& text, const std::string& name_for_messages, const std::string& base_dir) {
+  Scene scene;
+  scene.source = name_for_messages;
+  const json root = parse_document(text, name_for_messages);
+  SceneReader(name_for_messages, base_dir.empty() ? std::filesystem::path(".") : std::filesystem::path(base_dir), scene)
+      .read(root);
+  return scene;
+}
+
+Scene parse_scene_json(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path, "", "no such file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot open file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw InputError(path, "", "read error");
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  return parse_scene_json_text(text.str(), path, parent.string());
+}
+
+}  // namespace obscura

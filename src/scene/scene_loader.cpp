@@ -1,0 +1,56 @@
+#include "scene/scene_loader.h"
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+
+#include "core/error.h"
+#include "scene/auto_camera.h"
+#include "scene/builtin_scenes.h"
+#include "scene/mesh_import.h"
+#include "scene/scene_json.h"
+
+namespace obscura {
+
+Scene load_scene(const std::string& path_or_builtin) {
+  const std::string prefix = "builtin:";
+  if (path_or_builtin.rfind(prefix, 0) == 0) {
+    std::optional<Scene> scene = make_builtin_scene(path_or_builtin.substr(prefix.size()));
+    if (!scene) {
+      std::string names;
+      for (const std::string& n : builtin_scene_names()) names += (names.empty() ? "" : ", ") + n;
+      throw InputError(path_or_builtin, "", "unknown built-in scene (available: " + names + ")");
+    }
+    return std::move(*scene);
+  }
+
+  const std::filesystem::path path(path_or_builtin);
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw InputError(path_or_builtin, "", "no such file");
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path_or_builtin, "", "not a regular file");
+
+  std::string extension = path.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (extension == ".json") {
+    Scene scene = parse_scene_json(path_or_builtin);
+    if (!scene.camera) scene.camera = frame_bounds(scene.bounds());
+    return scene;
+  }
+
+  // A bare mesh file: the file's own materials, a camera framing it and one directional light.
+  Scene scene;
+  scene.source = path_or_builtin;
+  import_mesh_file(path_or_builtin, MeshImportOptions{}, scene);
+  if (scene.triangle_count() == 0) throw InputError(path_or_builtin, "", "scene has no geometry");
+  if (scene.materials.empty()) {
+    Material m;
+    m.name = "default";
+    scene.add_material(std::move(m));
+  }
+  scene.camera = frame_bounds(scene.bounds());
+  scene.directional_lights.push_back({normalize(Vec3(-0.4f, -1.0f, -0.3f)), Rgb(3.0f)});
+  return scene;
+}
+
+}  // namespace obscura

@@ -1,0 +1,1 @@
+obscura_test(geometry_tests geometry/primitives_test.cpp)
