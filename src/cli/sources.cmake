@@ -1,3 +1,10 @@
 set(OBSCURA_CLI_SOURCES
+  src/cli/diff_command.cpp
+  src/cli/estimator_options.cpp
+  src/cli/info_command.cpp
   src/cli/main.cpp
+  src/cli/probe_command.cpp
+  src/cli/progress_bar.cpp
+  src/cli/render_command.cpp
+  src/cli/scene_setup.cpp
 )

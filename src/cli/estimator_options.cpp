@@ -1,0 +1,68 @@
+#include "cli/estimator_options.h"
+
+#include <cmath>
+#include <sstream>
+#include <vector>
+
+#include "core/error.h"
+
+namespace obscura::cli {
+
+namespace {
+
+std::vector<float> parse_numbers(const std::string& text, const std::string& option) {
+  std::vector<float> values;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    try {
+      size_t used = 0;
+      const float v = std::stof(item, &used);
+      if (used != item.size() || !std::isfinite(v)) throw std::invalid_argument(item);
+      values.push_back(v);
+    } catch (const std::exception&) {
+      throw InputError("", option, "'" + text + "' is not a comma-separated list of numbers");
+    }
+  }
+  return values;
+}
+
+}  // namespace
+
+Rgb parse_rgb(const std::string& text, const std::string& option) {
+  const auto v = parse_numbers(text, option);
+  if (v.size() == 1) return Rgb(v[0]);
+  if (v.size() != 3) throw InputError("", option, "expected r,g,b or one number");
+  return {v[0], v[1], v[2]};
+}
+
+Vec3 parse_vec3(const std::string& text, const std::string& option) {
+  const auto v = parse_numbers(text, option);
+  if (v.size() != 3) throw InputError("", option, "expected x,y,z");
+  return {v[0], v[1], v[2]};
+}
+
+void EstimatorOptions::add_to(CLI::App& app) {
+  app.add_option("--dmax", dmax, "Maximum obscurance distance (default: 0.4 x the scene's largest extent)");
+  app.add_option("--rho", rho, "Falloff rho(d): sqrt (default), exp, step (ambient occlusion), linear")
+      ->check(CLI::IsMember({"sqrt", "exp", "step", "linear"}));
+  app.add_option("--color-bleeding", color_bleeding, "Colour bleeding, eq. 4.1: on (default) or off")
+      ->check(CLI::IsMember({"on", "off"}));
+  app.add_option("--sampler", sampler, "Point set: random, systematic, stratified, halton (default)")
+      ->check(CLI::IsMember({"random", "systematic", "stratified", "halton"}));
+  app.add_option("--seed", seed, "Random seed (default 0); the same seed gives the same result on any thread count");
+  app.add_option("--ambient-intensity", ambient_intensity, "Override IA (r,g,b radiance), eq. 3.3/4.2");
+  app.add_option("--average-reflectivity", average_reflectivity, "Override Rave (r,g,b), eq. 3.4");
+}
+
+void EstimatorOptions::apply(ObscuranceSettings& obscurance, RenderSettings& render) const {
+  if (dmax) obscurance.dmax = *dmax;
+  if (rho) obscurance.rho = *rho;
+  if (color_bleeding) obscurance.color_bleeding = *color_bleeding == "on";
+  if (sampler) render.sampler = *sampler;
+  if (seed) render.seed = *seed;
+  if (ambient_intensity) obscurance.ambient_intensity = parse_rgb(*ambient_intensity, "--ambient-intensity");
+  if (average_reflectivity) obscurance.average_reflectivity = parse_rgb(*average_reflectivity, "--average-reflectivity");
+}
+
+}  // namespace obscura::cli

@@ -1,0 +1,29 @@
+// Command-line options shared by every command that estimates obscurances (render, probe, and
+// later bake): registered once, applied over the scene file's settings only when given.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <optional>
+#include <string>
+
+#include "core/vec.h"
+#include "render/settings.h"
+
+namespace obscura::cli {
+
+struct EstimatorOptions {
+  std::optional<float> dmax;
+  std::optional<std::string> rho, color_bleeding, sampler, ambient_intensity, average_reflectivity;
+  std::optional<uint64_t> seed;
+
+  void add_to(CLI::App& app);
+  // Overrides the fields of `obscurance` / `render` that were given on the command line.
+  void apply(ObscuranceSettings& obscurance, RenderSettings& render) const;
+};
+
+// "r,g,b" or a single number; throws InputError naming `option`.
+Rgb parse_rgb(const std::string& text, const std::string& option);
+Vec3 parse_vec3(const std::string& text, const std::string& option);
+
+}  // namespace obscura::cli

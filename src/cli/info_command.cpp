@@ -1,0 +1,98 @@
+// obscura info SCENE: geometry, materials, lights and the ambient term of a scene.
+#include <cstdio>
+
+#include "cli/commands.h"
+#include "cli/scene_setup.h"
+#include "obscurance/ambient.h"
+#include "render/render_job.h"
+
+namespace obscura::cli {
+
+namespace {
+
+struct InfoOptions {
+  std::string scene;
+  bool json = false;
+};
+
+nlohmann::json rgb_json(Rgb c) { return {c.r, c.g, c.b}; }
+nlohmann::json vec_json(Vec3 v) { return {v.x, v.y, v.z}; }
+
+int run_info(const InfoOptions& o) {
+  const LoadedScene loaded = load_for_command(o.scene);
+  const Scene& scene = loaded.scene;
+  const Bounds3 bounds = scene.bounds();
+  size_t emissive_triangles = 0;
+  double emissive_area = 0;
+  nlohmann::json materials = nlohmann::json::array();
+  std::vector<size_t> use(scene.materials.size(), 0);
+  for (const SceneObject& obj : scene.objects) {
+    use[obj.material] += obj.mesh.triangle_count();
+    if (scene.materials[obj.material].is_emissive()) {
+      emissive_triangles += obj.mesh.triangle_count();
+      emissive_area += obj.mesh.area();
+    }
+  }
+  for (size_t i = 0; i < scene.materials.size(); ++i) {
+    const Material& m = scene.materials[i];
+    materials.push_back({{"name", m.name}, {"color", rgb_json(m.color)}, {"texture", bool(m.color_texture)},
+                         {"diffuse", m.diffuse}, {"specular", m.specular}, {"transparent", m.transparent},
+                         {"translucent", m.translucent}, {"ior", m.ior}, {"emission", rgb_json(m.emission)},
+                         {"triangles", use[i]}});
+  }
+  const AmbientTerm with_cb = compute_ambient(scene, true), without_cb = compute_ambient(scene, false);
+  const nlohmann::json info = {
+      {"scene", scene.source},
+      {"objects", scene.objects.size()},
+      {"triangles", scene.triangle_count()},
+      {"bounds", {{"min", vec_json(bounds.lo)}, {"max", vec_json(bounds.hi)}}},
+      {"materials", materials},
+      {"lights",
+       {{"area_triangles", emissive_triangles}, {"area", emissive_area}, {"point", scene.point_lights.size()},
+        {"directional", scene.directional_lights.size()}}},
+      {"total_area", with_cb.total_area},
+      {"Rave", rgb_json(with_cb.average_reflectivity)},
+      {"IA", {{"color_bleeding", rgb_json(with_cb.ambient_intensity)},
+              {"no_color_bleeding", rgb_json(without_cb.ambient_intensity)}}},
+      {"default_dmax", default_dmax(bounds)},
+      {"warnings", scene.warnings.summary()}};
+  if (o.json) {
+    std::printf("%s\n", info.dump(2).c_str());
+    return 0;
+  }
+  std::printf("scene        %s\n", scene.source.c_str());
+  std::printf("objects      %zu\ntriangles    %zu\n", scene.objects.size(), scene.triangle_count());
+  std::printf("bounds       (%g, %g, %g) .. (%g, %g, %g)\n", bounds.lo.x, bounds.lo.y, bounds.lo.z, bounds.hi.x,
+              bounds.hi.y, bounds.hi.z);
+  std::printf("materials    %zu\n", scene.materials.size());
+  for (size_t i = 0; i < scene.materials.size(); ++i) {
+    const Material& m = scene.materials[i];
+    std::printf("  %-24s color (%.3g %.3g %.3g)%s  diffuse %.2g specular %.2g transparent %.2g translucent %.2g",
+                m.name.c_str(), m.color.r, m.color.g, m.color.b, m.color_texture ? " x texture" : "", m.diffuse,
+                m.specular, m.transparent, m.translucent);
+    if (m.is_emissive()) std::printf("  emission (%.3g %.3g %.3g)", m.emission.r, m.emission.g, m.emission.b);
+    std::printf("  [%zu triangles]\n", use[i]);
+  }
+  std::printf("lights       %zu emissive triangles (area %.4g), %zu point, %zu directional\n", emissive_triangles,
+              emissive_area, scene.point_lights.size(), scene.directional_lights.size());
+  std::printf("total area   %.6g\n", with_cb.total_area);
+  std::printf("Rave         (%.4f %.4f %.4f)\n", with_cb.average_reflectivity.r, with_cb.average_reflectivity.g,
+              with_cb.average_reflectivity.b);
+  std::printf("IA           (%.4f %.4f %.4f) with colour bleeding, (%.4f %.4f %.4f) without\n",
+              with_cb.ambient_intensity.r, with_cb.ambient_intensity.g, with_cb.ambient_intensity.b,
+              without_cb.ambient_intensity.r, without_cb.ambient_intensity.g, without_cb.ambient_intensity.b);
+  std::printf("default dmax %.4g\n", default_dmax(bounds));
+  return 0;
+}
+
+}  // namespace
+
+Command add_info_command(CLI::App& app) {
+  auto o = std::make_shared<InfoOptions>();
+  CLI::App* c = app.add_subcommand("info", "Print a scene's triangles, bounds, materials, lights, Rave and IA");
+  c->add_option("scene", o->scene, "Scene: builtin:NAME, a .json scene, or a mesh file")->required();
+  c->add_flag("--json", o->json, "Print JSON");
+  return [o] { return run_info(*o); };
+}
+
+}  // namespace obscura::cli

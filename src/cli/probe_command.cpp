@@ -1,0 +1,70 @@
+// obscura probe SCENE --point --normal: the estimator at one surface point, as JSON.
+#include <cstdio>
+
+#include "accel/embree_device.h"
+#include "accel/ray_scene.h"
+#include "cli/commands.h"
+#include "cli/estimator_options.h"
+#include "cli/scene_setup.h"
+#include "core/error.h"
+#include "obscurance/estimator.h"
+#include "render/render_job.h"
+#include "sampling/sampler.h"
+
+namespace obscura::cli {
+
+namespace {
+
+struct ProbeOptions {
+  std::string scene, point, normal;
+  uint32_t rays = 1024;
+  EstimatorOptions estimator;
+};
+
+nlohmann::json rgb_json(Rgb c) { return {c.r, c.g, c.b}; }
+
+int run_probe(const ProbeOptions& o) {
+  LoadedScene loaded = load_for_command(o.scene);
+  o.estimator.apply(loaded.obscurance, loaded.render);
+  loaded.obscurance.rays = o.rays;
+  validate(loaded.obscurance);
+  const Vec3 p = parse_vec3(o.point, "--point");
+  Vec3 n = parse_vec3(o.normal, "--normal");
+  if (length(n) == 0) throw InputError("", "--normal", "must not be zero");
+  n = normalize(n);
+  EmbreeDevice device;
+  const RayScene scene(device, loaded.scene);
+  const AmbientTerm ambient = resolve_ambient(loaded.scene, loaded.obscurance);
+  const float dmax = loaded.obscurance.dmax ? *loaded.obscurance.dmax : default_dmax(scene.bounds());
+  const auto falloff = make_falloff(loaded.obscurance.rho);
+  const auto sampler = make_sampler(loaded.render.sampler, o.rays, loaded.render.seed);
+  const ObscuranceEstimator estimator(scene, *falloff, *sampler, dmax, loaded.obscurance.color_bleeding,
+                                      ambient.average_reflectivity);
+  const ObscuranceEstimate e = estimator.estimate(p, n, n, 0, Dim::Obscurance);
+  const nlohmann::json out = {{"W", rgb_json(e.w)},
+                              {"stderr", rgb_json(e.standard_error())},
+                              {"rays", e.rays},
+                              {"Rave", rgb_json(ambient.average_reflectivity)},
+                              {"IA", rgb_json(ambient.ambient_intensity)},
+                              {"dmax", dmax},
+                              {"rho", loaded.obscurance.rho},
+                              {"color_bleeding", loaded.obscurance.color_bleeding},
+                              {"sampler", loaded.render.sampler}};
+  std::printf("%s\n", out.dump(2).c_str());
+  return 0;
+}
+
+}  // namespace
+
+Command add_probe_command(CLI::App& app) {
+  auto o = std::make_shared<ProbeOptions>();
+  CLI::App* c = app.add_subcommand("probe", "Estimate the obscurance W at one surface point (prints JSON)");
+  c->add_option("scene", o->scene, "Scene: builtin:NAME, a .json scene, or a mesh file")->required();
+  c->add_option("--point", o->point, "Surface point x,y,z")->required();
+  c->add_option("--normal", o->normal, "Surface normal x,y,z (normalised for you)")->required();
+  c->add_option("--rays", o->rays, "Obscurance rays (default 1024)")->check(CLI::PositiveNumber);
+  o->estimator.add_to(*c);
+  return [o] { return run_probe(*o); };
+}
+
+}  // namespace obscura::cli

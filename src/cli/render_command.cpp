@@ -1,0 +1,129 @@
+// obscura render SCENE: renders with one integrator and writes PNG/EXR, stats line and JSON.
+#include <cstdio>
+#include <optional>
+
+#include "accel/embree_device.h"
+#include "accel/ray_scene.h"
+#include "cli/commands.h"
+#include "cli/estimator_options.h"
+#include "cli/progress_bar.h"
+#include "cli/scene_setup.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "image/image_io.h"
+#include "render/render_job.h"
+
+namespace obscura::cli {
+
+namespace {
+
+struct RenderOptions {
+  std::string scene;
+  std::optional<std::string> integrator;
+  std::optional<uint32_t> spp, obs_rays, threads, width, height, max_depth;
+  std::optional<float> ao_distance;
+  std::vector<std::string> outputs;
+  std::string stats_json;
+  float exposure = 0;
+  bool progress = false;
+  EstimatorOptions estimator;
+};
+
+std::string format_count(uint64_t n) {
+  char buf[32];
+  if (n >= 1000000) std::snprintf(buf, sizeof buf, "%.2fM", n / 1e6);
+  else if (n >= 1000) std::snprintf(buf, sizeof buf, "%.1fk", n / 1e3);
+  else std::snprintf(buf, sizeof buf, "%llu", static_cast<unsigned long long>(n));
+  return buf;
+}
+
+int run_render(const RenderOptions& o) {
+  LoadedScene loaded = load_for_command(o.scene);
+  RenderSettings& render = loaded.render;
+  ObscuranceSettings& obscurance = loaded.obscurance;
+  o.estimator.apply(obscurance, render);
+  if (o.integrator) render.integrator = *o.integrator;
+  if (o.spp) render.spp = *o.spp;
+  if (o.obs_rays) obscurance.rays = *o.obs_rays;
+  else if (render.integrator == "ao" && !loaded.scene.settings.contains("obscurance")) obscurance.rays = 1;
+  if (o.threads) render.threads = *o.threads;
+  if (o.width) render.width = *o.width;
+  if (o.height) render.height = *o.height;
+  if (o.max_depth) render.max_depth = *o.max_depth, render.max_path_length = *o.max_depth;
+  if (o.ao_distance) render.ao_distance = *o.ao_distance;
+  validate(render);
+  validate(obscurance);
+  std::vector<std::string> outputs = o.outputs.empty() ? std::vector<std::string>{"render.png"} : o.outputs;
+  for (const std::string& out : outputs) {
+    const std::string ext = out.size() >= 4 ? out.substr(out.size() - 4) : "";
+    if (ext != ".png" && ext != ".exr") throw InputError(out, "", "unknown image format (use .png or .exr)");
+  }
+
+  EmbreeDevice device(render.threads);
+  const RayScene scene(device, loaded.scene);
+  Progress progress;
+  cancel_on_interrupt(progress);
+  RenderResult result;
+  {
+    ProgressBar bar(progress, "render", o.progress);
+    result = render_image(scene, loaded.camera, render, obscurance, &progress);
+  }
+  for (const std::string& out : outputs) write_image(out, result.image, ToneMap{o.exposure});
+  const AmbientTerm ambient = resolve_ambient(loaded.scene, obscurance);
+  const float dmax = obscurance.dmax ? *obscurance.dmax : default_dmax(scene.bounds());
+  const double mrays = result.rays.total() / result.seconds / 1e6;
+  std::fprintf(stderr,
+               "obscura: %s %ux%u, %u spp, %u obscurance rays: %.3f s (+%.3f s BVH build), %s rays (camera %s, "
+               "shadow %s, obscurance %s, specular %s, bounce %s), %.2f Mrays/s\n",
+               render.integrator.c_str(), render.width, render.height, render.spp, obscurance.rays, result.seconds,
+               scene.build_seconds(), format_count(result.rays.total()).c_str(),
+               format_count(result.rays.camera).c_str(), format_count(result.rays.shadow).c_str(),
+               format_count(result.rays.obscurance).c_str(), format_count(result.rays.specular).c_str(),
+               format_count(result.rays.bounce).c_str(), mrays);
+  if (result.dropped_samples)
+    std::fprintf(stderr, "obscura: warning: %llu samples were NaN or infinite and were left out\n",
+                 static_cast<unsigned long long>(result.dropped_samples));
+  if (!o.stats_json.empty()) {
+    const nlohmann::json stats = {
+        {"scene", loaded.scene.source},
+        {"seconds", result.seconds},
+        {"build_seconds", scene.build_seconds()},
+        {"rays", result.rays.to_json()},
+        {"mrays_per_s", mrays},
+        {"triangles", loaded.scene.triangle_count()},
+        {"dmax", dmax},
+        {"Rave", {ambient.average_reflectivity.r, ambient.average_reflectivity.g, ambient.average_reflectivity.b}},
+        {"IA", {ambient.ambient_intensity.r, ambient.ambient_intensity.g, ambient.ambient_intensity.b}},
+        {"dropped_samples", result.dropped_samples},
+        {"outputs", outputs},
+        {"settings", {{"render", to_json(render)}, {"obscurance", to_json(obscurance)}}}};
+    write_file_atomically(o.stats_json, stats.dump(2) + "\n");
+  }
+  return 0;
+}
+
+}  // namespace
+
+Command add_render_command(CLI::App& app) {
+  auto o = std::make_shared<RenderOptions>();
+  CLI::App* c = app.add_subcommand("render", "Render a scene (obscurances, path tracing or ambient occlusion)");
+  c->add_option("scene", o->scene, "Scene: builtin:NAME, a .json scene, or a mesh file (.obj .ply .gltf .glb)")
+      ->required();
+  c->add_option("--integrator", o->integrator, "obscurance (default), pathtrace, ao")
+      ->check(CLI::IsMember({"obscurance", "pathtrace", "ao"}));
+  c->add_option("--spp", o->spp, "Primary samples per pixel (default 8)");
+  c->add_option("--obs-rays", o->obs_rays, "Obscurance rays per hit (default 5; ao: rays per sample, default 1)");
+  c->add_option("--threads", o->threads, "Worker threads (default: all cores)");
+  c->add_option("--width", o->width, "Image width (default 800)");
+  c->add_option("--height", o->height, "Image height (default 600)");
+  c->add_option("--max-depth", o->max_depth, "Specular recursion depth (default 6) / path tracer's path length cap");
+  c->add_option("--ao-distance", o->ao_distance, "ao integrator's maxdistance (default: dmax)");
+  c->add_option("-o,--output", o->outputs, "Output image(s): .png (tone-mapped final) and/or .exr (all AOVs)");
+  c->add_option("--stats-json", o->stats_json, "Write timing and ray counts as JSON");
+  c->add_option("--exposure", o->exposure, "PNG exposure in stops (default 0)");
+  c->add_flag("--progress", o->progress, "Draw the progress bar even when stderr is not a terminal");
+  o->estimator.add_to(*c);
+  return [o] { return run_render(*o); };
+}
+
+}  // namespace obscura::cli

@@ -1,0 +1,28 @@
+#include "cli/scene_setup.h"
+
+#include <cstdio>
+
+#include "core/json_keys.h"
+#include "scene/auto_camera.h"
+#include "scene/scene_loader.h"
+
+namespace obscura::cli {
+
+LoadedScene load_for_command(const std::string& path) {
+  LoadedScene loaded{load_scene(path), {}, {}, {}};
+  const nlohmann::json& settings = loaded.scene.settings;
+  check_known_keys(settings, "", {"render", "obscurance"}, loaded.scene.source);
+  if (settings.contains("render")) read_settings(settings["render"], "/render", loaded.scene.source, loaded.render);
+  if (settings.contains("obscurance"))
+    read_settings(settings["obscurance"], "/obscurance", loaded.scene.source, loaded.obscurance);
+  loaded.camera = loaded.scene.camera ? *loaded.scene.camera : frame_bounds(loaded.scene.bounds());
+  print_warnings(loaded.scene);
+  return loaded;
+}
+
+void print_warnings(const Scene& scene) {
+  for (const std::string& line : scene.warnings.summary())
+    std::fprintf(stderr, "obscura: warning: %s: %s\n", scene.source.c_str(), line.c_str());
+}
+
+}  // namespace obscura::cli
