@@ -1,0 +1,34 @@
+#include "sampling/halton_sampler.h"
+
+#include "sampling/hash.h"
+#include "sampling/permutation.h"
+#include "sampling/radical_inverse.h"
+#include "sampling/unit_interval.h"
+
+namespace obscura {
+
+namespace {
+
+uint64_t halton_index(const Sampler& s, uint64_t key, uint32_t local, uint32_t round) {
+  return uint64_t{round} * s.count() + permute_index(local, s.count(), hash_combine(key, 2));
+}
+
+}  // namespace
+
+Vec2 HaltonSampler::rotation(uint64_t element, uint32_t dim) const {
+  const uint64_t key = slot(element, 0, dim, false).key;
+  return {hash_to_float(hash_combine(key, 0)), hash_to_float(hash_combine(key, 1))};
+}
+
+Vec2 HaltonSampler::get_2d(uint64_t element, uint32_t index, uint32_t dim) const {
+  const Slot s = slot(element, index, dim, false);
+  return halton_point(halton_index(*this, s.key, s.local, s.round), rotation(element, dim));
+}
+
+float HaltonSampler::sample_1d(uint64_t element, uint32_t index, uint32_t dim) const {
+  const Slot s = slot(element, index, dim, true);
+  return rotate_unit(radical_inverse(2, halton_index(*this, s.key, s.local, s.round)),
+                     hash_to_float(hash_combine(s.key, 0)));
+}
+
+}  // namespace obscura

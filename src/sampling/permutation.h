@@ -1,0 +1,17 @@
+// Seeded random permutation of [0, n), evaluated one index at a time without storing a table.
+#pragma once
+
+#include <cstdint>
+
+namespace obscura {
+
+// Returns the image of `i` (< n) under a bijection of [0, n) chosen by `key`.
+// n <= 64 (the usual sample counts): a Fisher-Yates shuffle driven by hashes of (key, step),
+// stopped once position i is final, so the permutation is uniformly distributed over keys.
+// Larger n: a keyed Feistel network on the next power of two (each round xors one half of the
+// bits with a hash of the other half, which is invertible) plus cycle-walking (images outside
+// [0, n) are mapped again until they fall inside, which keeps it a bijection of [0, n)). Feistel
+// networks on a few bits need many rounds to look random, hence the shuffle for small n.
+uint32_t permute_index(uint32_t i, uint32_t n, uint64_t key);
+
+}  // namespace obscura

@@ -1,0 +1,24 @@
+#include "sampling/systematic_sampler.h"
+
+#include "sampling/hash.h"
+#include "sampling/permutation.h"
+#include "sampling/unit_interval.h"
+
+namespace obscura {
+
+Vec2 SystematicSampler::get_2d(uint64_t element, uint32_t index, uint32_t dim) const {
+  const Slot s = slot(element, index, dim, false);
+  const uint64_t key = s.round_key();
+  const uint32_t cell = permute_index(s.local, count(), hash_combine(key, 2));
+  const double xi1 = hash_to_float(hash_combine(key, 0)), xi2 = hash_to_float(hash_combine(key, 1));
+  return {to_unit_float((cell % shape_.n1 + xi1) / shape_.n1), to_unit_float((cell / shape_.n1 + xi2) / shape_.n2)};
+}
+
+float SystematicSampler::sample_1d(uint64_t element, uint32_t index, uint32_t dim) const {
+  const Slot s = slot(element, index, dim, true);
+  const uint64_t key = s.round_key();
+  const uint32_t cell = permute_index(s.local, count(), hash_combine(key, 2));
+  return to_unit_float((cell + double{hash_to_float(hash_combine(key, 0))}) / count());
+}
+
+}  // namespace obscura
