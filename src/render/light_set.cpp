@@ -36,11 +36,14 @@ std::vector<double> gather(const RayScene& scene, std::vector<EmissiveTriangle>&
 }
 }  // namespace
 
-LightSet::LightSet(const RayScene& scene) : scene_(scene), select_(gather(scene, triangles_, first_light_of_object_)) {}
+LightSet::LightSet(const RayScene& scene) : scene_(scene) {
+  std::vector<double> power = gather(scene, triangles_, first_light_of_object_);
+  if (!power.empty()) select_.emplace(std::move(power));
+}
 
 LightPointSample LightSet::sample_area(float u_select, Vec2 u_point) const {
   float pmf = 0;
-  const size_t i = select_.sample(u_select, &pmf);
+  const size_t i = select_->sample(u_select, &pmf);
   const EmissiveTriangle& e = triangles_[i];
   const Vec2 b = uniform_triangle(u_point);
   return {e.p0 + e.e1 * b.x + e.e2 * b.y, e.normal, e.emission, pmf / e.area};
@@ -49,7 +52,7 @@ LightPointSample LightSet::sample_area(float u_select, Vec2 u_point) const {
 float LightSet::pdf_area(uint32_t object, uint32_t triangle) const {
   if (object >= first_light_of_object_.size() || first_light_of_object_[object] < 0) return 0;
   const size_t i = static_cast<size_t>(first_light_of_object_[object]) + triangle;
-  return select_.pmf(i) / triangles_[i].area;
+  return select_->pmf(i) / triangles_[i].area;
 }
 
 Rgb LightSet::direct_lambert(Vec3 p, Vec3 ng, Vec3 n, Rgb r, float u_select, Vec2 u_point, bool mis_bsdf,

@@ -2,6 +2,7 @@
 // and sampled uniformly by area, plus point and directional lights.
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "accel/ray_scene.h"
@@ -45,8 +46,8 @@ class LightSet {
  private:
   const RayScene& scene_;
   std::vector<EmissiveTriangle> triangles_;
-  Distribution1D select_;
   std::vector<int64_t> first_light_of_object_;  // -1 for objects that do not emit
+  std::optional<Distribution1D> select_;        // by power; absent without area lights
 };
 
 // Power heuristic with exponent 2.

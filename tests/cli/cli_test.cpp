@@ -1,0 +1,197 @@
+// The command end to end: built-in scenes render, every output appears, and bad input gives a
+// clear message, a non-zero exit and no output file.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "image/image_io.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int exit_code;
+  std::string output;  // stdout and stderr together
+};
+
+Result run(const std::string& args) {
+  const std::string command = std::string(OBSCURA_BINARY) + " " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf;
+  while (size_t n = fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("obscura_cli_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  void write(const std::string& name, const std::string& text) const { std::ofstream(path(name)) << text; }
+  bool no_files_but(std::initializer_list<std::string> allowed) const {
+    for (const auto& e : fs::directory_iterator(dir_)) {
+      bool ok = false;
+      for (const auto& a : allowed) ok = ok || e.path().filename() == a;
+      if (!ok) return false;
+    }
+    return true;
+  }
+  fs::path dir_;
+};
+
+TEST_F(Cli, RendersCornellBoxToPngExrAndStats) {
+  const Result r = run("render builtin:cornell-box --width 80 --height 60 --spp 2 -o " + path("c.png") + " -o " +
+                    path("c.exr") + " --stats-json " + path("s.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("Mrays/s"), std::string::npos) << r.output;
+  const obscura::Image exr = obscura::read_image(path("c.exr"));
+  EXPECT_EQ(exr.width, 80);
+  for (const char* aov : {"final", "obscurance", "diffuse", "direct", "indirect", "specular"})
+    EXPECT_NE(exr.find(aov), nullptr) << aov;
+  const obscura::Image png = obscura::read_image(path("c.png"));
+  EXPECT_EQ(png.height, 60);
+  const auto stats = nlohmann::json::parse(std::ifstream(path("s.json")));
+  EXPECT_GT(stats["seconds"].get<double>(), 0);
+  EXPECT_GT(stats["rays"]["obscurance"].get<uint64_t>(), 0u);
+  EXPECT_GT(stats["mrays_per_s"].get<double>(), 0);
+  EXPECT_EQ(stats["rays"]["camera"].get<uint64_t>(), 80u * 60u * 2u);
+}
+
+TEST_F(Cli, EveryIntegratorRuns) {
+  for (const char* integrator : {"obscurance", "pathtrace", "ao"}) {
+    const Result r = run(std::string("render builtin:cornell-box --width 32 --height 24 --spp 1 --integrator ") +
+                      integrator + " -o " + path(std::string(integrator) + ".exr"));
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+  }
+}
+
+TEST_F(Cli, ProbePrintsTheEstimateAsJson) {
+  // The middle of the Cornell box floor, looking up.
+  const Result r = run("probe builtin:cornell-box --point 0.278,0,0.28 --normal 0,1,0 --rays 256 --rho step "
+                    "--color-bleeding off");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output.substr(r.output.find('{')));
+  EXPECT_EQ(j["rays"], 256);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_GE(j["W"][c].get<double>(), 0.0);
+    EXPECT_LE(j["W"][c].get<double>(), 1.0);
+    EXPECT_GT(j["stderr"][c].get<double>(), 0.0);
+  }
+  EXPECT_EQ(j["Rave"].size(), 3u);
+  EXPECT_EQ(j["IA"].size(), 3u);
+}
+
+TEST_F(Cli, DiffOfAnImageWithItselfIsZero) {
+  ASSERT_EQ(run("render builtin:cornell-box --width 16 --height 12 --spp 1 -o " + path("a.exr")).exit_code, 0);
+  const Result r = run("diff " + path("a.exr") + " " + path("a.exr") + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  ASSERT_EQ(j.size(), 6u);
+  for (const auto& layer : j) EXPECT_EQ(layer["mse"].get<double>(), 0.0);
+}
+
+TEST_F(Cli, InfoReportsTheAmbientTerm) {
+  const Result r = run("info builtin:cornell-box --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  EXPECT_GT(j["triangles"].get<int>(), 30);
+  EXPECT_EQ(j["lights"]["area_triangles"], 2);
+  EXPECT_GT(j["Rave"][0].get<double>(), 0.5);
+}
+
+TEST_F(Cli, MissingSceneFileIsAClearError) {
+  const Result r = run("render " + path("nope.json") + " -o " + path("x.png"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("nope.json"), std::string::npos) << r.output;
+  EXPECT_TRUE(no_files_but({}));
+}
+
+TEST_F(Cli, MisspeltKeyNamesTheKey) {
+  write("s.json", R"({"version": 1, "materials": {"w": {"colour": [1, 1, 1]}},
+                      "objects": [{"quad": {"corner": [0,0,0], "edge_u": [1,0,0], "edge_v": [0,0,1]}, "material": "w"}]})");
+  const Result r = run("render " + path("s.json") + " -o " + path("x.png"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("/materials/w/colour"), std::string::npos) << r.output;
+  EXPECT_TRUE(no_files_but({"s.json"}));
+}
+
+TEST_F(Cli, MisspeltRenderSettingNamesTheKey) {
+  write("s.json", R"({"version": 1, "render": {"sppp": 4},
+                      "objects": [{"quad": {"corner": [0,0,0], "edge_u": [1,0,0], "edge_v": [0,0,1]}}]})");
+  const Result r = run("render " + path("s.json") + " -o " + path("x.png"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("/render/sppp"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("did you mean 'spp'"), std::string::npos) << r.output;
+}
+
+TEST_F(Cli, MalformedJsonNamesTheLine) {
+  write("s.json", "{\n  \"version\": 1,\n  \"objects\": [,]\n}\n");
+  const Result r = run("info " + path("s.json"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("line 3"), std::string::npos) << r.output;
+}
+
+TEST_F(Cli, UnwritableOutputLeavesNothing) {
+  const Result r = run("render builtin:cornell-box --width 8 --height 8 --spp 1 -o " + path("missing/dir/x.png"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("missing/dir/x.png"), std::string::npos) << r.output;
+  EXPECT_TRUE(no_files_but({}));
+}
+
+TEST_F(Cli, UnknownOutputFormatIsRejectedBeforeRendering) {
+  const Result r = run("render builtin:cornell-box -o " + path("x.jpg"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("x.jpg"), std::string::npos) << r.output;
+}
+
+TEST_F(Cli, BadOptionValuesAreRejected) {
+  EXPECT_NE(run("render builtin:cornell-box --rho cubic").exit_code, 0);
+  EXPECT_NE(run("render builtin:cornell-box --spp 0 -o " + path("x.png")).exit_code, 0);
+  EXPECT_NE(run("render builtin:nothing-like-this").exit_code, 0);
+  EXPECT_NE(run("probe builtin:cornell-box --point 1,2 --normal 0,1,0").exit_code, 0);
+  EXPECT_TRUE(no_files_but({}));
+}
+
+TEST_F(Cli, BadObjIndicesAndNanVerticesNeverCrash) {
+  write("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 0 1\nv nan 0 0\nf 1 2 3\nf 1 2 4\nf 1 1 2\n");
+  const Result r = run("render " + path("bad.obj") + " --width 8 --height 8 --spp 1 -o " + path("x.png"));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("warning"), std::string::npos) << r.output;
+  write("worse.obj", "v 0 0 0\nv 1 0 0\nf 1 2 9\n");
+  const Result w = run("render " + path("worse.obj") + " -o " + path("y.png"));
+  EXPECT_EQ(w.exit_code, 1) << w.output;
+  EXPECT_NE(w.output.find("worse.obj"), std::string::npos) << w.output;
+  EXPECT_FALSE(fs::exists(path("y.png")));
+}
+
+TEST_F(Cli, EmptySceneIsAnError) {
+  write("empty.json", R"({"version": 1})");
+  const Result r = run("render " + path("empty.json") + " -o " + path("x.png"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("empty.json"), std::string::npos) << r.output;
+}
+
+TEST_F(Cli, ZeroAreaLightIsAnError) {
+  write("s.json", R"({"version": 1, "objects": [{"box": {"min": [0,0,0], "max": [1,1,1]}}],
+                      "lights": [{"type": "area", "quad": {"corner": [0,2,0], "edge_u": [0,0,0], "edge_v": [1,0,0]},
+                                  "emission": [1,1,1]}]})");
+  const Result r = run("render " + path("s.json") + " -o " + path("x.png"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("/lights/0"), std::string::npos) << r.output;
+}
+
+}  // namespace

@@ -1,0 +1,2 @@
+obscura_test(cli_tests cli/cli_test.cpp)
+add_dependencies(cli_tests obscura)

@@ -1,0 +1,168 @@
+// The obscurance estimator against closed forms: a point under an infinite parallel plane, a
+// point on the inside of a sphere, and an open plane. Tolerances are 4.5 standard errors as the
+// estimator reports them (a false alarm rate below 1e-5 per comparison), plus, for the sphere, a
+// bound on the tessellation error derived below.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "accel/embree_device.h"
+#include "accel/ray_scene.h"
+#include "core/error.h"
+#include "obscurance/estimator.h"
+#include "sampling/sampler.h"
+#include "support/analytic_scenes.h"
+
+namespace obscura {
+namespace {
+
+constexpr double kSigmas = 4.5;
+
+// Under a parallel plane at height h, a cosine-distributed ray at cos(theta) = mu meets the plane
+// at d = h / mu. With u = mu^2 uniform on [0,1] and a = h / dmax, the ray reaches dmax unhit when
+// u < a^2, so W = a^2 * open + R * integral_{a^2}^1 rho(a dmax / sqrt(u)) du.
+double plane_hit_integral(const std::string& rho, double a) {
+  if (rho == "step") return 0.0;
+  if (rho == "sqrt") return 4.0 / 3.0 * (std::sqrt(a) - a * a);
+  if (rho == "linear") return 2.0 * a * (1.0 - a);
+  // exp: no elementary antiderivative; Simpson's rule on a smooth integrand is exact to 1e-10.
+  const int n = 20000;
+  const double lo = a * a, step = (1.0 - lo) / n;
+  double sum = 0;
+  for (int i = 0; i <= n; ++i) {
+    const double u = lo + i * step;
+    const double f = 1.0 - std::exp(-a / std::sqrt(u));
+    sum += f * (i == 0 || i == n ? 1 : (i % 2 ? 4 : 2));
+  }
+  return sum * step / 3.0;
+}
+
+struct Case {
+  std::string sampler, rho;
+  bool color_bleeding;
+};
+
+class PlaneClosedForm : public ::testing::TestWithParam<Case> {};
+
+TEST_P(PlaneClosedForm, MatchesWithinStandardError) {
+  const Case c = GetParam();
+  const float h = 0.5f, dmax = 1.25f;
+  const Rgb plane_r(0.8f, 0.4f, 0.2f), rave(0.3f, 0.5f, 0.7f);
+  const Scene scene = testing::plane_above(h, plane_r);
+  EmbreeDevice device;
+  const RayScene rs(device, scene);
+  const auto falloff = make_falloff(c.rho);
+  const uint32_t rays = 1 << 14;
+  const auto sampler = make_sampler(c.sampler, rays, 7);
+  const ObscuranceEstimator est(rs, *falloff, *sampler, dmax, c.color_bleeding, rave);
+  const ObscuranceEstimate e = est.estimate({0, 0, 0}, {0, 1, 0}, {0, 1, 0}, 42, Dim::Obscurance);
+  const double a = h / dmax;
+  const Rgb se = e.standard_error();
+  for (int ch = 0; ch < 3; ++ch) {
+    const double open = c.color_bleeding ? rave[ch] : 1.0;
+    const double r = c.color_bleeding ? plane_r[ch] : 1.0;
+    const double exact = a * a * open + r * plane_hit_integral(c.rho, a);
+    EXPECT_NEAR(e.w[ch], exact, kSigmas * se[ch] + 1e-6) << "channel " << ch;
+    EXPECT_LT(se[ch], 0.01) << "the test must be able to fail: standard error too large";
+  }
+  EXPECT_EQ(e.rays, rays);
+}
+
+std::vector<Case> all_cases() {
+  std::vector<Case> cases;
+  for (const char* s : {"random", "systematic", "stratified", "halton"})
+    for (const char* r : {"sqrt", "step", "linear", "exp"})
+      for (bool cb : {false, true}) cases.push_back({s, r, cb});
+  return cases;
+}
+
+INSTANTIATE_TEST_SUITE_P(AllSamplersAndFalloffs, PlaneClosedForm, ::testing::ValuesIn(all_cases()),
+                         [](const ::testing::TestParamInfo<Case>& info) {
+                           return info.param.sampler + "_" + info.param.rho + (info.param.color_bleeding ? "_cb" : "");
+                         });
+
+// Inside a sphere of radius R, a ray at cos(theta) = mu from the normal travels the chord
+// d = 2 R mu. With b = dmax / (2R) <= 1 and u = mu^2 uniform: sqrt rho gives
+// W = R_s * (4/5) b^2 + (1 - b^2) * open; step gives W = (1 - b^2) * open.
+TEST(SphereClosedForm, SqrtAndStep) {
+  const float radius = 1.0f, dmax = 1.2f;
+  const double b = dmax / (2.0 * radius);
+  const Rgb sphere_r(0.6f, 0.3f, 0.9f), rave(0.5f);
+  const Scene scene = testing::sphere_inside(radius, sphere_r);
+  EmbreeDevice device;
+  const RayScene rs(device, scene);
+  // A point on a facet near the equator, with the facet's inward normal.
+  const TriangleMesh& mesh = scene.objects[0].mesh;
+  const size_t tri = mesh.triangle_count() / 2 + 3;
+  const Vec3 p0 = mesh.positions[mesh.indices[3 * tri]], p1 = mesh.positions[mesh.indices[3 * tri + 1]],
+             p2 = mesh.positions[mesh.indices[3 * tri + 2]];
+  const Vec3 p = (p0 + p1 + p2) / 3.0f;
+  Vec3 n = normalize(cross(p1 - p0, p2 - p0));
+  ASSERT_LT(dot(n, p), 0) << "inward sphere must face the centre";
+  // Tessellation: with 512 x 256 segments the facets deviate from the sphere by at most
+  // R (1 - cos(pi / 256)) = 7.5e-5 R, which moves b, and so W (|dW/db| <= 2b), by < 1e-4.
+  const double tessellation = 1e-4;
+  for (const char* rho : {"sqrt", "step"}) {
+    for (bool cb : {false, true}) {
+      const auto falloff = make_falloff(rho);
+      const auto sampler = make_sampler("stratified", 1 << 14, 3);
+      const ObscuranceEstimator est(rs, *falloff, *sampler, dmax, cb, rave);
+      const ObscuranceEstimate e = est.estimate(p, n, n, 5, Dim::Obscurance);
+      for (int ch = 0; ch < 3; ++ch) {
+        const double open = cb ? rave[ch] : 1.0, r = cb ? sphere_r[ch] : 1.0;
+        const double hit_part = std::string(rho) == "sqrt" ? 0.8 * b * b : 0.0;
+        const double exact = r * hit_part + (1 - b * b) * open;
+        EXPECT_NEAR(e.w[ch], exact, kSigmas * e.standard_error()[ch] + tessellation) << rho << " cb=" << cb;
+      }
+    }
+  }
+}
+
+TEST(OpenPlane, NothingWithinDmaxGivesRaveOrOne) {
+  const Scene scene = testing::plane_above(-1.0f, Rgb(0.5f));  // the plane is below the point
+  EmbreeDevice device;
+  const RayScene rs(device, scene);
+  const Rgb rave(0.25f, 0.5f, 0.75f);
+  for (const char* rho : {"sqrt", "step", "exp", "linear"}) {
+    const auto falloff = make_falloff(rho);
+    const auto sampler = make_sampler("random", 256, 1);
+    const ObscuranceEstimate off =
+        ObscuranceEstimator(rs, *falloff, *sampler, 0.5f, false, rave).estimate({0, 0, 0}, {0, 1, 0}, {0, 1, 0}, 0, 0);
+    const ObscuranceEstimate on =
+        ObscuranceEstimator(rs, *falloff, *sampler, 0.5f, true, rave).estimate({0, 0, 0}, {0, 1, 0}, {0, 1, 0}, 0, 0);
+    EXPECT_EQ(off.w, Rgb(1.0f)) << rho;
+    EXPECT_EQ(on.w, rave) << rho;
+    EXPECT_EQ(on.variance, Rgb(0.0f));
+  }
+}
+
+TEST(Estimator, SameElementSameResultDifferentElementDifferent) {
+  const Scene scene = testing::plane_above(0.3f, Rgb(0.7f));
+  EmbreeDevice device;
+  const RayScene rs(device, scene);
+  const auto falloff = make_falloff("sqrt");
+  const auto sampler = make_sampler("halton", 16, 9);
+  const ObscuranceEstimator est(rs, *falloff, *sampler, 1.0f, true, Rgb(0.5f));
+  const auto a = est.estimate({0, 0, 0}, {0, 1, 0}, {0, 1, 0}, 11, 0);
+  const auto b = est.estimate({0, 0, 0}, {0, 1, 0}, {0, 1, 0}, 11, 0);
+  const auto c = est.estimate({0, 0, 0}, {0, 1, 0}, {0, 1, 0}, 12, 0);
+  EXPECT_EQ(a.w, b.w);
+  EXPECT_NE(a.w, c.w);
+}
+
+TEST(Falloff, ShapesAndNames) {
+  for (const std::string& name : falloff_names()) {
+    const auto f = make_falloff(name);
+    EXPECT_EQ(name, f->name());
+    EXPECT_FLOAT_EQ((*f)(0.0f, 2.0f), 0.0f) << name;
+    EXPECT_LE((*f)(1.999f, 2.0f), 1.0f) << name;
+  }
+  EXPECT_FLOAT_EQ((*make_falloff("sqrt"))(0.5f, 2.0f), 0.5f);
+  EXPECT_FLOAT_EQ((*make_falloff("linear"))(0.5f, 2.0f), 0.25f);
+  EXPECT_NEAR((*make_falloff("exp"))(2.0f, 2.0f), 1.0 - std::exp(-1.0), 1e-6);
+  EXPECT_TRUE(make_falloff("step")->is_step());
+  EXPECT_THROW(make_falloff("cubic"), InputError);
+}
+
+}  // namespace
+}  // namespace obscura

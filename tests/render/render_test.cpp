@@ -1,0 +1,130 @@
+// Whole-image properties of the integrators: determinism across thread counts, the furnace test
+// (closed uniform enclosure with uniform emission: L = Le / (1 - a) everywhere), and AOV algebra.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "accel/embree_device.h"
+#include "accel/ray_scene.h"
+#include "core/error.h"
+#include "render/render_job.h"
+#include "scene/scene_loader.h"
+
+namespace obscura {
+namespace {
+
+RenderSettings small(const std::string& integrator, uint32_t threads) {
+  RenderSettings r;
+  r.integrator = integrator;
+  r.width = 40;
+  r.height = 30;
+  r.spp = 4;
+  r.threads = threads;
+  r.seed = 17;
+  return r;
+}
+
+TEST(Render, SameImageOnOneAndTwoThreads) {
+  const Scene scene = load_scene("builtin:cornell-box");
+  EmbreeDevice device;
+  const RayScene rs(device, scene);
+  for (const char* integrator : {"obscurance", "pathtrace", "ao"}) {
+    ObscuranceSettings obs;
+    const RenderResult one = render_image(rs, *scene.camera, small(integrator, 1), obs, nullptr);
+    const RenderResult two = render_image(rs, *scene.camera, small(integrator, 2), obs, nullptr);
+    ASSERT_EQ(one.image.layers.size(), two.image.layers.size());
+    for (size_t l = 0; l < one.image.layers.size(); ++l)
+      EXPECT_TRUE(one.image.layers[l].pixels == two.image.layers[l].pixels)
+          << integrator << " layer " << one.image.layers[l].name;
+    EXPECT_EQ(one.rays.total(), two.rays.total());
+    EXPECT_GT(one.rays.total(), 0u);
+  }
+}
+
+TEST(Render, DifferentSeedsGiveDifferentNoise) {
+  const Scene scene = load_scene("builtin:cornell-box");
+  EmbreeDevice device;
+  const RayScene rs(device, scene);
+  RenderSettings a = small("obscurance", 0), b = a;
+  b.seed = a.seed + 1;
+  const RenderResult ra = render_image(rs, *scene.camera, a, {}, nullptr);
+  const RenderResult rb = render_image(rs, *scene.camera, b, {}, nullptr);
+  EXPECT_FALSE(ra.image.layers[0].pixels == rb.image.layers[0].pixels);
+}
+
+// Mean and standard error over the pixels of one channel of a layer; pixels are independent.
+std::pair<double, double> mean_and_error(const ImageLayer& layer, int channel) {
+  double sum = 0, sum2 = 0;
+  for (const Rgb& p : layer.pixels) sum += p[channel], sum2 += double(p[channel]) * p[channel];
+  const double n = layer.pixels.size(), mean = sum / n;
+  const double var = std::max(0.0, sum2 / n - mean * mean) * n / (n - 1);
+  return {mean, std::sqrt(var / n)};
+}
+
+TEST(Furnace, PathTracerConvergesToEmissionOverOneMinusAlbedo) {
+  const Scene scene = load_scene("builtin:furnace");
+  const Material& m = scene.materials[scene.objects[0].material];
+  EmbreeDevice device;
+  const RayScene rs(device, scene);
+  RenderSettings r = small("pathtrace", 0);
+  r.width = r.height = 32;
+  r.spp = 16;
+  const RenderResult result = render_image(rs, *scene.camera, r, {}, nullptr);
+  for (int c = 0; c < 3; ++c) {
+    const double expected = m.emission[c] / (1.0 - m.color[c]);
+    const auto [mean, error] = mean_and_error(result.image.layers[0], c);
+    EXPECT_NEAR(mean, expected, 4.5 * error) << "channel " << c;
+    EXPECT_LT(error, 0.02 * expected) << "too noisy to tell";
+  }
+}
+
+// The ambient term is built so that a closed uniform enclosure comes out right too: with dmax
+// so small that no obscurance ray hits, W = Rave = a and L = Le + a Le + a * a Le / (1 - a).
+TEST(Furnace, ObscurancesMatchTheClosedFormWhenNothingIsWithinDmax) {
+  const Scene scene = load_scene("builtin:furnace");
+  const Material& m = scene.materials[scene.objects[0].material];
+  EmbreeDevice device;
+  const RayScene rs(device, scene);
+  RenderSettings r = small("obscurance", 0);
+  r.width = r.height = 32;
+  ObscuranceSettings obs;
+  obs.dmax = 1e-4f;
+  const RenderResult result = render_image(rs, *scene.camera, r, obs, nullptr);
+  for (int c = 0; c < 3; ++c) {
+    const double expected = m.emission[c] / (1.0 - m.color[c]);
+    const auto [mean, error] = mean_and_error(result.image.layers[0], c);
+    EXPECT_NEAR(mean, expected, 4.5 * error + 1e-4) << "channel " << c;
+  }
+}
+
+TEST(Render, FinalIsDirectPlusIndirectPlusSpecularAndIndirectIsRTimesIATimesW) {
+  const Scene scene = load_scene("builtin:cornell-box");
+  EmbreeDevice device;
+  const RayScene rs(device, scene);
+  RenderSettings r = small("obscurance", 0);
+  r.spp = 1;  // per-sample AOVs: the product relation holds exactly only without averaging
+  const RenderResult result = render_image(rs, *scene.camera, r, {}, nullptr);
+  const Image& im = result.image;
+  const AmbientTerm ambient = resolve_ambient(scene, {});
+  ASSERT_EQ(im.layers.size(), 6u);
+  for (size_t i = 0; i < im.pixel_count(); ++i) {
+    const Rgb f = im.layers[0].pixels[i], w = im.layers[1].pixels[i], kd = im.layers[2].pixels[i],
+              direct = im.layers[3].pixels[i], indirect = im.layers[4].pixels[i], spec = im.layers[5].pixels[i];
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_NEAR(f[c], direct[c] + indirect[c] + spec[c], 1e-4 * (1 + f[c]));
+      EXPECT_NEAR(indirect[c], kd[c] * ambient.ambient_intensity[c] * w[c], 1e-5 * (1 + indirect[c]));
+    }
+  }
+}
+
+TEST(Render, CancelStopsWithCancelled) {
+  const Scene scene = load_scene("builtin:cornell-box");
+  EmbreeDevice device;
+  const RayScene rs(device, scene);
+  Progress progress;
+  progress.cancel = true;
+  EXPECT_THROW(render_image(rs, *scene.camera, small("obscurance", 0), {}, &progress), Cancelled);
+}
+
+}  // namespace
+}  // namespace obscura

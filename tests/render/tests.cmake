@@ -1,0 +1,1 @@
+obscura_test(render_tests render/render_test.cpp)

@@ -1,0 +1,35 @@
+// Scenes with closed-form obscurances, built in code so the tests need no files.
+#pragma once
+
+#include "geometry/primitives.h"
+#include "scene/scene.h"
+
+namespace obscura::testing {
+
+// A square plane of half-size `half` at height `h` above the origin, facing down (-y), with
+// diffuse reflectivity `r`. For rays limited to dmax < half it is an infinite parallel plane.
+inline Scene plane_above(float h, Rgb r, float half = 100.0f) {
+  Scene s;
+  s.source = "test:plane-above";
+  Material m;
+  m.name = "plane";
+  m.color = r;
+  const uint32_t mat = s.add_material(m);
+  // cross(+x, +z) = -y: the quad faces the point below it.
+  s.objects.push_back({"plane", make_quad({-half, h, -half}, {2 * half, 0, 0}, {0, 0, 2 * half}), mat});
+  return s;
+}
+
+// The inside of a sphere of radius `radius` centred at the origin, reflectivity `r`.
+inline Scene sphere_inside(float radius, Rgb r, int segments = 512) {
+  Scene s;
+  s.source = "test:sphere-inside";
+  Material m;
+  m.name = "sphere";
+  m.color = r;
+  const uint32_t mat = s.add_material(m);
+  s.objects.push_back({"sphere", make_sphere({0, 0, 0}, radius, segments, segments / 2, true), mat});
+  return s;
+}
+
+}  // namespace obscura::testing
