@@ -1,1 +1,2 @@
-
+add_executable(obscura_ray_probe ray_probe.cpp)
+target_link_libraries(obscura_ray_probe PRIVATE obscura_lib)

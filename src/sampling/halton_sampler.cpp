@@ -15,6 +15,21 @@ uint64_t halton_index(const Sampler& s, uint64_t key, uint32_t local, uint32_t r
 
 }  // namespace
 
+HaltonSampler::HaltonSampler(uint32_t count, uint64_t seed) : Sampler(count, seed), base2_(count), base3_(count) {
+  for (uint32_t i = 0; i < count; ++i) base2_[i] = radical_inverse(2, i), base3_[i] = radical_inverse(3, i);
+}
+
+void HaltonSampler::get_2d_set(uint64_t element, uint32_t dim, Vec2* out) const {
+  const uint64_t key = slot(element, 0, dim, false).key;
+  const Vec2 r = rotation(element, dim);
+  constexpr uint32_t kStack = 256;
+  uint32_t stack[kStack];
+  std::vector<uint32_t> heap(count() > kStack ? count() : 0);
+  uint32_t* perm = count() > kStack ? heap.data() : stack;
+  permute_all(count(), hash_combine(key, 2), perm);
+  for (uint32_t i = 0; i < count(); ++i) out[i] = {rotate_unit(base2_[perm[i]], r.x), rotate_unit(base3_[perm[i]], r.y)};
+}
+
 Vec2 HaltonSampler::rotation(uint64_t element, uint32_t dim) const {
   const uint64_t key = slot(element, 0, dim, false).key;
   return {hash_to_float(hash_combine(key, 0)), hash_to_float(hash_combine(key, 1))};

@@ -7,15 +7,18 @@
 // indices past count continue the sequence (under the same rotation) instead of repeating it.
 #pragma once
 
+#include <vector>
+
 #include "sampling/sampler.h"
 
 namespace obscura {
 
 class HaltonSampler final : public Sampler {
  public:
-  HaltonSampler(uint32_t count, uint64_t seed) : Sampler(count, seed) {}
+  HaltonSampler(uint32_t count, uint64_t seed);
   const char* name() const override { return "halton"; }
   Vec2 get_2d(uint64_t element, uint32_t index, uint32_t dim) const override;
+  void get_2d_set(uint64_t element, uint32_t dim, Vec2* out) const override;
 
   // The rotation of get_2d for (element, dim), exposed for tests.
   Vec2 rotation(uint64_t element, uint32_t dim) const;
@@ -23,6 +26,9 @@ class HaltonSampler final : public Sampler {
  private:
   // 1-D: the base-2 radical inverse of the scrambled index, rotated by its own offset.
   float sample_1d(uint64_t element, uint32_t index, uint32_t dim) const override;
+
+  // Radical inverses (bases 2, 3) of 0 .. count-1: the points every element's set is made of.
+  std::vector<double> base2_, base3_;
 };
 
 }  // namespace obscura

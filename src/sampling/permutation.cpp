@@ -50,6 +50,26 @@ uint32_t feistel_index(uint32_t i, uint32_t n, uint64_t key) {
 
 }  // namespace
 
+void permute_all(uint32_t n, uint64_t key, uint32_t* out) {
+  if (n <= 1) {
+    if (n == 1) out[0] = 0;
+    return;
+  }
+  if (n > kShuffleMax) {
+    for (uint32_t i = 0; i < n; ++i) out[i] = feistel_index(i, n, key);
+    return;
+  }
+  // One full run of the shuffle: position j is final after step j, as shuffle_index relies on.
+  uint8_t a[kShuffleMax];
+  std::iota(a, a + n, uint8_t{0});
+  for (uint32_t j = n - 1;; --j) {
+    const uint64_t r = (uint64_t{static_cast<uint32_t>(hash_combine(key, j))} * (j + 1)) >> 32;
+    std::swap(a[j], a[r]);
+    out[j] = a[j];
+    if (j == 0) break;
+  }
+}
+
 uint32_t permute_index(uint32_t i, uint32_t n, uint64_t key) {
   if (n <= 1) return 0;
   return n <= kShuffleMax ? shuffle_index(i, n, key) : feistel_index(i, n, key);

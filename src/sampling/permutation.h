@@ -12,6 +12,10 @@ namespace obscura {
 // bits with a hash of the other half, which is invertible) plus cycle-walking (images outside
 // [0, n) are mapped again until they fall inside, which keeps it a bijection of [0, n)). Feistel
 // networks on a few bits need many rounds to look random, hence the shuffle for small n.
+// The whole permutation at once: out[i] == permute_index(i, n, key) for i < n, in O(n) for the
+// shuffled sizes instead of O(n^2).
+void permute_all(uint32_t n, uint64_t key, uint32_t* out);
+
 uint32_t permute_index(uint32_t i, uint32_t n, uint64_t key);
 
 }  // namespace obscura

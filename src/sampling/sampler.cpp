@@ -19,6 +19,10 @@ Sampler::Slot Sampler::slot(uint64_t element, uint32_t index, uint32_t dim, bool
   return {key, index % count_, index / count_};
 }
 
+void Sampler::get_2d_set(uint64_t element, uint32_t dim, Vec2* out) const {
+  for (uint32_t i = 0; i < count_; ++i) out[i] = get_2d(element, i, dim);
+}
+
 uint64_t Sampler::Slot::round_key() const { return round == 0 ? key : hash_combine(key, round); }
 
 namespace {

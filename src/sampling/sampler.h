@@ -45,6 +45,11 @@ class Sampler {
   // dimension may be used both ways) and stratified over all `count` points, not just one axis.
   float get_1d(uint64_t element, uint32_t index, uint32_t dim) const { return sample_1d(element, index, dim); }
 
+  // All count() points of one element and dimension: out[i] == get_2d(element, i, dim), bit for
+  // bit. Estimators call this once per point; samplers override it to share the per-element work
+  // (keys, offsets, the index permutation) that get_2d repeats for every index.
+  virtual void get_2d_set(uint64_t element, uint32_t dim, Vec2* out) const;
+
  protected:
   // Throws InputError when count is 0.
   Sampler(uint32_t count, uint64_t seed);

@@ -14,6 +14,7 @@ class StratifiedSampler final : public Sampler {
   const char* name() const override { return "stratified"; }
   GridShape shape() const { return shape_; }
   Vec2 get_2d(uint64_t element, uint32_t index, uint32_t dim) const override;
+  void get_2d_set(uint64_t element, uint32_t dim, Vec2* out) const override;
 
  private:
   // 1-D: one jittered point in each of the count strata of [0,1).

@@ -16,6 +16,7 @@ class SystematicSampler final : public Sampler {
   const char* name() const override { return "systematic"; }
   GridShape shape() const { return shape_; }
   Vec2 get_2d(uint64_t element, uint32_t index, uint32_t dim) const override;
+  void get_2d_set(uint64_t element, uint32_t dim, Vec2* out) const override;
 
  private:
   // 1-D: the count strata of [0,1) shifted by one offset.

@@ -251,3 +251,26 @@ TEST(Halton, IndexScrambleDecorrelatesDimensions) {
 
 }  // namespace
 }  // namespace obscura
+
+namespace obscura {
+namespace {
+// The batch path must be the same function as get_2d, bit for bit, for every kind and size
+// (both permutation regimes: shuffled up to 64, Feistel above).
+TEST(SamplerSet, EqualsGet2dBitForBit) {
+  for (const std::string& name : sampler_names())
+    for (uint32_t count : {1u, 2u, 5u, 16u, 63u, 64u, 65u, 300u}) {
+      const auto s = make_sampler(name, count, 1234);
+      std::vector<Vec2> set(count);
+      for (uint64_t element : {0ull, 7ull, 123456789ull})
+        for (uint32_t dim : {0u, 3u, 11u}) {
+          s->get_2d_set(element, dim, set.data());
+          for (uint32_t i = 0; i < count; ++i) {
+            const Vec2 p = s->get_2d(element, i, dim);
+            ASSERT_EQ(p.x, set[i].x) << name << " count " << count << " i " << i;
+            ASSERT_EQ(p.y, set[i].y) << name << " count " << count << " i " << i;
+          }
+        }
+    }
+}
+}  // namespace
+}  // namespace obscura
