@@ -41,6 +41,7 @@ void PathTracer::trace(const Ray& camera_ray, uint64_t pixel, uint32_t sample, R
       }
       add(depth, beta * m.emission * weight);
     }
+    if (!m.two_sided && !sp.front_face) break;  // one-sided materials are black from behind
     const uint32_t dim = depth * Dim::kDimsPerBounce;
     // Choose one lobe with probability equal to its fraction; the fraction then cancels.
     const float u_lobe = sampler_->get_1d(pixel, sample, dim + Dim::LobeChoice);
