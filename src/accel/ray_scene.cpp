@@ -38,6 +38,8 @@ Ray spawn_ray(Vec3 p, Vec3 ng, Vec3 dir, float tmax) {
   return Ray{p + ng * (side * eps), dir, tmax};
 }
 
+Vec3 offset_origin(Vec3 p, Vec3 ng) { return p + ng * offset_scale(p); }
+
 Ray spawn_ray_to(Vec3 p, Vec3 ng, Vec3 target) {
   const Vec3 d = target - p;
   const float dist = length(d);

@@ -42,6 +42,9 @@ class RayScene {
 // pushed off the surface to the side `dir` goes, by an amount that scales with the coordinates'
 // magnitude (float spacing), so the ray cannot re-hit the triangle it starts on.
 Ray spawn_ray(Vec3 p, Vec3 ng, Vec3 dir, float tmax = std::numeric_limits<float>::infinity());
+// The origin spawn_ray uses for directions on the side `ng` points to: for many rays leaving
+// one point, compute it once.
+Vec3 offset_origin(Vec3 p, Vec3 ng);
 // A ray from `p` towards `target` that stops just short of it (shadow rays).
 Ray spawn_ray_to(Vec3 p, Vec3 ng, Vec3 target);
 

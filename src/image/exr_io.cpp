@@ -49,6 +49,9 @@ void write_exr(const std::string& path, const Image& image) {
 
   Imf::Header header(image.width, image.height);
   header.compression() = Imf::ZIP_COMPRESSION;
+  // Level 1: noisy float AOVs barely compress better at higher levels, and level 4 (the default)
+  // took longer than an 8 spp render of the Cornell box.
+  header.zipCompressionLevel() = 1;
   const Imath::Box2i window = header.dataWindow();
   Imf::FrameBuffer frame;
   Imf::StringVector order;

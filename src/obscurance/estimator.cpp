@@ -41,11 +41,12 @@ ObscuranceEstimate ObscuranceEstimator::estimate(Vec3 p, Vec3 ng, Vec3 ns, uint6
   // Plain sums: values lie in [0, 1], so sum and sum of squares in double lose nothing.
   // (Embree's 8-wide packets were tried for the rays of one point and were 25% slower here.)
   double sum[3] = {0, 0, 0}, sum2[3] = {0, 0, 0};
+  const Vec3 origin = offset_origin(p, ng);  // every traced direction is on the side of ng
   for (uint32_t i = 0; i < n; ++i) {
     const Vec3 dir = frame.to_world(cosine_hemisphere(u[i]));
     Rgb value(0.0f);  // a direction below the geometric surface is blocked by the surface itself
     if (dot(dir, ng) > 0) {
-      const Ray ray = spawn_ray(p, ng, dir, dmax_);
+      const Ray ray{origin, dir, dmax_};
       if (falloff_.is_step()) {
         if (!scene_.occluded(ray)) value = open_value_;
       } else {

@@ -21,7 +21,7 @@ HaltonSampler::HaltonSampler(uint32_t count, uint64_t seed) : Sampler(count, see
 
 void HaltonSampler::get_2d_set(uint64_t element, uint32_t dim, Vec2* out) const {
   const uint64_t key = slot(element, 0, dim, false).key;
-  const Vec2 r = rotation(element, dim);
+  const Vec2 r = {hash_to_float(hash_combine(key, 0)), hash_to_float(hash_combine(key, 1))};  // = rotation()
   constexpr uint32_t kStack = 256;
   uint32_t stack[kStack];
   std::vector<uint32_t> heap(count() > kStack ? count() : 0);
