@@ -15,21 +15,6 @@ float offset_scale(Vec3 p) {
   return 1e-5f + m * 8e-6f;
 }
 
-void fill_ray(const Ray& ray, RTCRay& r) {
-  r.org_x = ray.origin.x;
-  r.org_y = ray.origin.y;
-  r.org_z = ray.origin.z;
-  r.dir_x = ray.direction.x;
-  r.dir_y = ray.direction.y;
-  r.dir_z = ray.direction.z;
-  r.tnear = 0.0f;
-  r.tfar = ray.tmax;
-  r.time = 0.0f;
-  r.mask = 0xFFFFFFFFu;
-  r.id = 0;
-  r.flags = 0;
-}
-
 }  // namespace
 
 Ray spawn_ray(Vec3 p, Vec3 ng, Vec3 dir, float tmax) {
@@ -85,32 +70,6 @@ RayScene::RayScene(const EmbreeDevice& device, const Scene& scene) : scene_(scen
 }
 
 RayScene::~RayScene() { rtcReleaseScene(handle_); }
-
-bool RayScene::intersect(const Ray& ray, Hit* hit) const {
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  RTCRayHit rh;
-  fill_ray(ray, rh.ray);
-  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  rtcIntersect1(handle_, &context, &rh);
-  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
-  hit->t = rh.ray.tfar;
-  hit->object = rh.hit.geomID;
-  hit->triangle = rh.hit.primID;
-  hit->b1 = rh.hit.u;
-  hit->b2 = rh.hit.v;
-  return true;
-}
-
-bool RayScene::occluded(const Ray& ray) const {
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  RTCRay r;
-  fill_ray(ray, r);
-  rtcOccluded1(handle_, &context, &r);
-  return r.tfar < 0.0f;  // Embree sets tfar to -inf on a hit
-}
 
 SurfacePoint RayScene::surface(const Ray& ray, const Hit& hit) const {
   const SceneObject& object = scene_.objects[hit.object];

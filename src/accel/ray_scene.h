@@ -38,6 +38,50 @@ class RayScene {
   double build_seconds_ = 0;
 };
 
+namespace detail {
+inline void fill_ray(const Ray& ray, RTCRay& r) {
+  r.org_x = ray.origin.x;
+  r.org_y = ray.origin.y;
+  r.org_z = ray.origin.z;
+  r.dir_x = ray.direction.x;
+  r.dir_y = ray.direction.y;
+  r.dir_z = ray.direction.z;
+  r.tnear = 0.0f;
+  r.tfar = ray.tmax;
+  r.time = 0.0f;
+  r.mask = 0xFFFFFFFFu;
+  r.id = 0;
+  r.flags = 0;
+}
+}  // namespace detail
+
+// Inline: these sit in the innermost loops, where a call into another object file shows.
+inline bool RayScene::intersect(const Ray& ray, Hit* hit) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit rh;
+  detail::fill_ray(ray, rh.ray);
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(handle_, &context, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
+  hit->t = rh.ray.tfar;
+  hit->object = rh.hit.geomID;
+  hit->triangle = rh.hit.primID;
+  hit->b1 = rh.hit.u;
+  hit->b2 = rh.hit.v;
+  return true;
+}
+
+inline bool RayScene::occluded(const Ray& ray) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRay r;
+  detail::fill_ray(ray, r);
+  rtcOccluded1(handle_, &context, &r);
+  return r.tfar < 0.0f;  // Embree sets tfar to -inf on a hit
+}
+
 // A ray leaving surface point `p` (geometric normal `ng`) in direction `dir`, with its origin
 // pushed off the surface to the side `dir` goes, by an amount that scales with the coordinates'
 // magnitude (float spacing), so the ray cannot re-hit the triangle it starts on.

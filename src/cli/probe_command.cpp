@@ -44,6 +44,7 @@ int run_probe(const ProbeOptions& o) {
   const nlohmann::json out = {{"W", rgb_json(e.w)},
                               {"stderr", rgb_json(e.standard_error())},
                               {"rays", e.rays},
+                              {"traced", e.traced},
                               {"Rave", rgb_json(ambient.average_reflectivity)},
                               {"IA", rgb_json(ambient.ambient_intensity)},
                               {"dmax", dmax},

@@ -42,21 +42,22 @@ ObscuranceEstimate ObscuranceEstimator::estimate(Vec3 p, Vec3 ng, Vec3 ns, uint6
   // (Embree's 8-wide packets were tried for the rays of one point and were 25% slower here.)
   double sum[3] = {0, 0, 0}, sum2[3] = {0, 0, 0};
   const Vec3 origin = offset_origin(p, ng);  // every traced direction is on the side of ng
+  const bool step = falloff_.is_step();
+  uint32_t traced = 0;
   for (uint32_t i = 0; i < n; ++i) {
     const Vec3 dir = frame.to_world(cosine_hemisphere(u[i]));
     Rgb value(0.0f);  // a direction below the geometric surface is blocked by the surface itself
     if (dot(dir, ng) > 0) {
       const Ray ray{origin, dir, dmax_};
-      if (falloff_.is_step()) {
+      ++traced;
+      Hit hit;
+      if (step) {
         if (!scene_.occluded(ray)) value = open_value_;
+      } else if (!scene_.intersect(ray, &hit)) {
+        value = open_value_;
       } else {
-        Hit hit;
-        if (!scene_.intersect(ray, &hit)) {
-          value = open_value_;
-        } else {
-          const float rho = falloff_(hit.t, dmax_);
-          value = color_bleeding_ ? reflectivity_at(ray, hit) * rho : Rgb(rho);
-        }
+        const float rho = falloff_(hit.t, dmax_);
+        value = color_bleeding_ ? reflectivity_at(ray, hit) * rho : Rgb(rho);
       }
     }
     for (int c = 0; c < 3; ++c) {
@@ -66,6 +67,7 @@ ObscuranceEstimate ObscuranceEstimator::estimate(Vec3 p, Vec3 ng, Vec3 ns, uint6
   }
   ObscuranceEstimate e;
   e.rays = n;
+  e.traced = traced;
   for (int c = 0; c < 3; ++c) {
     const double mean = sum[c] / n;
     e.w[c] = static_cast<float>(mean);

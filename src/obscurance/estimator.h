@@ -15,7 +15,8 @@ namespace obscura {
 struct ObscuranceEstimate {
   Rgb w;          // mean of the ray values: the estimate of W(P)
   Rgb variance;   // sample variance of one ray's value (divide by rays for the mean's variance)
-  uint32_t rays = 0;
+  uint32_t rays = 0;    // samples averaged
+  uint32_t traced = 0;  // rays actually traced (directions below the surface are not)
   Rgb standard_error() const;
 };
 

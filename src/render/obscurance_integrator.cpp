@@ -56,7 +56,7 @@ void ObscuranceIntegrator::trace(const Ray& camera_ray, uint64_t pixel, uint32_t
       const Rgb direct = in_.lights.direct_lambert(sp.position, ng, ns, r, u_select, u_light, false, 1.0f, counts);
       const uint64_t element = hash_combine(hash_combine(pixel, sample), depth * 2 + side);
       const ObscuranceEstimate w = estimator_->estimate(sp.position, ng, ns, element, Dim::Obscurance);
-      counts.obscurance += w.rays;
+      counts.obscurance += w.traced;
       const Rgb indirect = r * in_.ambient_intensity * w.w;
       light += direct + indirect;
       if (primary && side == 0) {

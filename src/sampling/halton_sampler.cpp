@@ -13,6 +13,9 @@ uint64_t halton_index(const Sampler& s, uint64_t key, uint32_t local, uint32_t r
   return uint64_t{round} * s.count() + permute_index(local, s.count(), hash_combine(key, 2));
 }
 
+// The Cranley-Patterson offset of one (seed, element, dim) key.
+Vec2 rotation_for_key(uint64_t key) { return {hash_to_float(hash_combine(key, 0)), hash_to_float(hash_combine(key, 1))}; }
+
 }  // namespace
 
 HaltonSampler::HaltonSampler(uint32_t count, uint64_t seed) : Sampler(count, seed), base2_(count), base3_(count) {
@@ -21,23 +24,18 @@ HaltonSampler::HaltonSampler(uint32_t count, uint64_t seed) : Sampler(count, see
 
 void HaltonSampler::get_2d_set(uint64_t element, uint32_t dim, Vec2* out) const {
   const uint64_t key = slot(element, 0, dim, false).key;
-  const Vec2 r = {hash_to_float(hash_combine(key, 0)), hash_to_float(hash_combine(key, 1))};  // = rotation()
-  constexpr uint32_t kStack = 256;
-  uint32_t stack[kStack];
-  std::vector<uint32_t> heap(count() > kStack ? count() : 0);
-  uint32_t* perm = count() > kStack ? heap.data() : stack;
-  permute_all(count(), hash_combine(key, 2), perm);
+  const Vec2 r = rotation_for_key(key);
+  const Permutation perm(count(), hash_combine(key, 2));
   for (uint32_t i = 0; i < count(); ++i) out[i] = {rotate_unit(base2_[perm[i]], r.x), rotate_unit(base3_[perm[i]], r.y)};
 }
 
 Vec2 HaltonSampler::rotation(uint64_t element, uint32_t dim) const {
-  const uint64_t key = slot(element, 0, dim, false).key;
-  return {hash_to_float(hash_combine(key, 0)), hash_to_float(hash_combine(key, 1))};
+  return rotation_for_key(slot(element, 0, dim, false).key);
 }
 
 Vec2 HaltonSampler::get_2d(uint64_t element, uint32_t index, uint32_t dim) const {
   const Slot s = slot(element, index, dim, false);
-  return halton_point(halton_index(*this, s.key, s.local, s.round), rotation(element, dim));
+  return halton_point(halton_index(*this, s.key, s.local, s.round), rotation_for_key(s.key));
 }
 
 float HaltonSampler::sample_1d(uint64_t element, uint32_t index, uint32_t dim) const {

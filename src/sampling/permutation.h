@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 namespace obscura {
 
@@ -15,6 +16,24 @@ namespace obscura {
 // The whole permutation at once: out[i] == permute_index(i, n, key) for i < n, in O(n) for the
 // shuffled sizes instead of O(n^2).
 void permute_all(uint32_t n, uint64_t key, uint32_t* out);
+
+// permute_all's result, kept on the stack for the usual small sizes.
+class Permutation {
+ public:
+  Permutation(uint32_t n, uint64_t key) : large_(n > kSmall ? n : 0) {
+    data_ = n > kSmall ? large_.data() : small_;
+    permute_all(n, key, data_);
+  }
+  Permutation(const Permutation&) = delete;
+  Permutation& operator=(const Permutation&) = delete;
+  uint32_t operator[](uint32_t i) const { return data_[i]; }
+
+ private:
+  static constexpr uint32_t kSmall = 256;
+  uint32_t small_[kSmall];
+  std::vector<uint32_t> large_;
+  uint32_t* data_;
+};
 
 uint32_t permute_index(uint32_t i, uint32_t n, uint64_t key);
 

@@ -25,11 +25,7 @@ float SystematicSampler::sample_1d(uint64_t element, uint32_t index, uint32_t di
 
 void SystematicSampler::get_2d_set(uint64_t element, uint32_t dim, Vec2* out) const {
   const uint64_t key = slot(element, 0, dim, false).round_key();
-  constexpr uint32_t kStack = 256;
-  uint32_t stack[kStack];
-  std::vector<uint32_t> heap(count() > kStack ? count() : 0);
-  uint32_t* perm = count() > kStack ? heap.data() : stack;
-  permute_all(count(), hash_combine(key, 2), perm);
+  const Permutation perm(count(), hash_combine(key, 2));
   const double xi1 = hash_to_float(hash_combine(key, 0)), xi2 = hash_to_float(hash_combine(key, 1));
   for (uint32_t i = 0; i < count(); ++i) {
     const uint32_t cell = perm[i];
