@@ -11,7 +11,10 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "image/image_io.h"
+#include "render/integrator.h"
 #include "render/render_job.h"
+
+#include <algorithm>
 
 namespace obscura::cli {
 
@@ -25,6 +28,7 @@ struct RenderOptions {
   std::vector<std::string> outputs;
   std::string stats_json;
   float exposure = 0;
+  std::string png_aov = "final";
   bool progress = false;
   EstimatorOptions estimator;
 };
@@ -58,6 +62,13 @@ int run_render(const RenderOptions& o) {
     const std::string ext = out.size() >= 4 ? out.substr(out.size() - 4) : "";
     if (ext != ".png" && ext != ".exr") throw InputError(out, "", "unknown image format (use .png or .exr)");
   }
+  const std::vector<std::string> aovs = integrator_aov_names(render.integrator);
+  if (std::find(aovs.begin(), aovs.end(), o.png_aov) == aovs.end()) {
+    std::string names;
+    for (const std::string& a : aovs) names += (names.empty() ? "" : ", ") + a;
+    throw InputError("", "--png-aov", "the " + render.integrator + " integrator has no AOV '" + o.png_aov +
+                                          "' (it has " + names + ")");
+  }
 
   EmbreeDevice device(render.threads);
   const RayScene scene(device, loaded.scene);
@@ -68,7 +79,11 @@ int run_render(const RenderOptions& o) {
     ProgressBar bar(progress, "render", o.progress);
     result = render_image(scene, loaded.camera, render, obscurance, &progress);
   }
-  for (const std::string& out : outputs) write_image(out, result.image, ToneMap{o.exposure});
+  for (const std::string& out : outputs) {
+    const bool png = out.substr(out.size() - 4) == ".png";
+    if (png) write_png(out, result.image, o.png_aov, ToneMap{o.exposure});
+    else write_image(out, result.image, ToneMap{o.exposure});
+  }
   const AmbientTerm ambient = resolve_ambient(loaded.scene, obscurance);
   const float dmax = obscurance.dmax ? *obscurance.dmax : default_dmax(scene.bounds());
   const double mrays = result.rays.total() / result.seconds / 1e6;
@@ -121,6 +136,7 @@ Command add_render_command(CLI::App& app) {
   c->add_option("-o,--output", o->outputs, "Output image(s): .png (tone-mapped final) and/or .exr (all AOVs)");
   c->add_option("--stats-json", o->stats_json, "Write timing and ray counts as JSON");
   c->add_option("--exposure", o->exposure, "PNG exposure in stops (default 0)");
+  c->add_option("--png-aov", o->png_aov, "AOV written to PNG outputs (default final; e.g. obscurance, indirect)");
   c->add_flag("--progress", o->progress, "Draw the progress bar even when stderr is not a terminal");
   o->estimator.add_to(*c);
   return [o] { return run_render(*o); };

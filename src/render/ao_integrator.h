@@ -13,7 +13,8 @@ namespace obscura {
 class AoIntegrator final : public Integrator {
  public:
   explicit AoIntegrator(const IntegratorInputs& inputs);
-  std::vector<std::string> aov_names() const override { return {"final"}; }
+  static std::vector<std::string> aovs() { return {"final"}; }
+  std::vector<std::string> aov_names() const override { return aovs(); }
   void trace(const Ray& camera_ray, uint64_t pixel, uint32_t sample, Rgb* aovs, RayCounts& counts) const override;
 
  private:

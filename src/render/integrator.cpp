@@ -12,6 +12,7 @@ namespace {
 struct Entry {
   const char* name;
   std::unique_ptr<Integrator> (*make)(const IntegratorInputs&);
+  std::vector<std::string> (*aovs)();
 };
 
 template <typename T>
@@ -20,9 +21,9 @@ std::unique_ptr<Integrator> make(const IntegratorInputs& inputs) {
 }
 
 const Entry kRegistry[] = {
-    {"obscurance", &make<ObscuranceIntegrator>},
-    {"pathtrace", &make<PathTracer>},
-    {"ao", &make<AoIntegrator>},
+    {"obscurance", &make<ObscuranceIntegrator>, &ObscuranceIntegrator::aovs},
+    {"pathtrace", &make<PathTracer>, &PathTracer::aovs},
+    {"ao", &make<AoIntegrator>, &AoIntegrator::aovs},
 };
 
 }  // namespace
@@ -30,6 +31,12 @@ const Entry kRegistry[] = {
 std::unique_ptr<Integrator> make_integrator(const std::string& name, const IntegratorInputs& inputs) {
   for (const Entry& e : kRegistry)
     if (name == e.name) return e.make(inputs);
+  throw InputError("", "integrator", "unknown integrator '" + name + "' (choose obscurance, pathtrace, ao)");
+}
+
+std::vector<std::string> integrator_aov_names(const std::string& name) {
+  for (const Entry& e : kRegistry)
+    if (name == e.name) return e.aovs();
   throw InputError("", "integrator", "unknown integrator '" + name + "' (choose obscurance, pathtrace, ao)");
 }
 

@@ -37,5 +37,7 @@ class Integrator {
 // ambientocclusion). Throws InputError for other names.
 std::unique_ptr<Integrator> make_integrator(const std::string& name, const IntegratorInputs& inputs);
 std::vector<std::string> integrator_names();
+// The AOVs an integrator writes, known before anything is built (so options can be checked early).
+std::vector<std::string> integrator_aov_names(const std::string& name);
 
 }  // namespace obscura

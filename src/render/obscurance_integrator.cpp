@@ -18,10 +18,6 @@ ObscuranceIntegrator::ObscuranceIntegrator(const IntegratorInputs& inputs)
                                                         inputs.obscurance.color_bleeding,
                                                         inputs.average_reflectivity)) {}
 
-std::vector<std::string> ObscuranceIntegrator::aov_names() const {
-  return {"final", "obscurance", "diffuse", "direct", "indirect", "specular"};
-}
-
 void ObscuranceIntegrator::trace(const Ray& camera_ray, uint64_t pixel, uint32_t sample, Rgb* aovs,
                                  RayCounts& counts) const {
   const RayScene& scene = in_.scene;

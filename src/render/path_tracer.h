@@ -14,7 +14,8 @@ namespace obscura {
 class PathTracer final : public Integrator {
  public:
   explicit PathTracer(const IntegratorInputs& inputs);
-  std::vector<std::string> aov_names() const override { return {"final", "direct", "indirect"}; }
+  static std::vector<std::string> aovs() { return {"final", "direct", "indirect"}; }
+  std::vector<std::string> aov_names() const override { return aovs(); }
   void trace(const Ray& camera_ray, uint64_t pixel, uint32_t sample, Rgb* aovs, RayCounts& counts) const override;
 
  private:
