@@ -49,7 +49,13 @@ Scene load_scene(const std::string& path_or_builtin) {
     scene.add_material(std::move(m));
   }
   scene.camera = frame_bounds(scene.bounds());
-  scene.directional_lights.push_back({normalize(Vec3(-0.4f, -1.0f, -0.3f)), Rgb(3.0f)});
+  scene.directional_lights.push_back({normalize(Vec3(-0.4f, -1.0f, -0.3f)), Rgb(2.0f)});
+  // Eq. 3.3/4.2 describe light bouncing inside an enclosure; around an isolated model almost all
+  // of it escapes and the formula overestimates IA several times (a white image). Without
+  // emitters of its own, a bare model gets a fixed sky-like ambient intensity instead.
+  bool emits = false;
+  for (const SceneObject& o : scene.objects) emits = emits || scene.materials[o.material].is_emissive();
+  if (!emits) scene.settings["obscurance"]["ambient_intensity"] = 0.5;
   return scene;
 }
 
