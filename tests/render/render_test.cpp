@@ -8,7 +8,9 @@
 #include "accel/ray_scene.h"
 #include "core/error.h"
 #include "render/render_job.h"
+#include "geometry/primitives.h"
 #include "scene/scene_loader.h"
+#include "support/analytic_scenes.h"
 
 namespace obscura {
 namespace {
@@ -115,6 +117,28 @@ TEST(Render, FinalIsDirectPlusIndirectPlusSpecularAndIndirectIsRTimesIATimesW) {
       EXPECT_NEAR(indirect[c], kd[c] * ambient.ambient_intensity[c] * w[c], 1e-5 * (1 + indirect[c]));
     }
   }
+}
+
+// pbrt's ambientocclusion between two parallel planes a distance h apart: a cosine ray from the
+// floor escapes maxdistance d unhit when cos^2(theta) < (h/d)^2, so AO = (h/d)^2 everywhere.
+TEST(AoIntegrator, MatchesTheClosedFormBetweenParallelPlanes) {
+  const float h = 0.5f, d = 0.8f;
+  Scene scene = testing::plane_above(h, Rgb(0.5f));
+  scene.objects.push_back({"floor", make_quad({-100, 0, -100}, {0, 0, 200}, {200, 0, 0}), 0});
+  Camera camera;
+  camera.position = {0, 0.25f, 0};
+  camera.look_at = {0.1f, 0, 0};
+  camera.fov_degrees = 30;
+  EmbreeDevice device;
+  const RayScene rs(device, scene);
+  RenderSettings r = small("ao", 0);
+  r.ao_distance = d;
+  ObscuranceSettings obs;
+  obs.rays = 16;
+  const RenderResult result = render_image(rs, camera, r, obs, nullptr);
+  const auto [mean, error] = mean_and_error(result.image.layers[0], 0);
+  EXPECT_NEAR(mean, (h / d) * (h / d), 4.5 * error);
+  EXPECT_LT(error, 0.01);
 }
 
 TEST(Render, CancelStopsWithCancelled) {
