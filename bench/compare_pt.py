@@ -8,25 +8,34 @@ Method
 ------
 1. PT reference. The path-tracer rate is measured with a short probe render
    (16 spp), and the reference spp is chosen so that the two reference halves
-   together take about ``--ref-seconds`` (default 400 s). Two references ``ref_a``
+   together take about ``--ref-seconds`` (default 360 s). Two references ``ref_a``
    and ``ref_b`` are rendered with different seeds at that spp each. ``ref_a`` is
    the reference (no averaging); its own noise is
    ``noise_ref = RMSE(ref_a, ref_b) / sqrt(2)``.
 2. Converged obscurances, the same way: two images ``obs_a``/``obs_b`` with
    ``--obs-rays`` rays per hit and different seeds, sized to take about
-   ``--obs-conv-seconds`` together; ``noise_obs_conv = RMSE(obs_a, obs_b)/sqrt(2)``.
+   ``--obs-conv-seconds`` together; ``noise_conv = RMSE(obs_a, obs_b) / sqrt(2)``.
 3. Sweep spp in {1, 2, 4, ...} for both integrators (PT up to ``--pt-max-spp``,
-   obscurances up to ``--obs-max-spp``, extended by doublings while their noise is
-   still above the PT noise at 1024 spp and the converged image allows it), with
-   seeds different from the references. PT and obscurance points are interleaved
-   so that both see the same machine load. For each point: ``seconds`` from
-   ``--stats-json`` (render time, BVH build excluded), the CPU time of the process
-   (user+sys, includes start-up and BVH build; less sensitive to a loaded
-   machine), ``RMSE vs PT ref`` (the total error; for obscurances it includes
-   their bias) and ``RMSE vs own converged`` (``ref_a`` for PT, ``obs_a`` for
-   obscurances). ``noise`` is the latter with the converged image's own noise
-   removed: ``sqrt(RMSE^2 - noise_conv^2)`` (independent errors add in
-   quadrature); RMSE is over the "final" layer, all pixels, RGB.
+   obscurances up to ``--obs-max-spp``, extended by doublings while their noise
+   is above the PT noise at 1024 spp and the converged image has at least 4x the
+   spp), with seeds different from the references. PT and obscurance points are
+   interleaved so that both see the same machine load. Cheap points are repeated
+   with several seeds (4 up to 64 spp, 2 up to 256 spp): their RMSE is
+   sqrt(mean MSE over the seeds) and their time the mean, because one image's
+   RMSE varies by +-20% from seed to seed. For each point: ``seconds`` from
+   ``--stats-json`` (render time, BVH build excluded), ``cpu s`` (user+sys of the
+   process, start-up and BVH build included; less sensitive to a loaded machine),
+   ``RMSE vs PT ref`` (total error; for obscurances it includes their bias) and
+   ``RMSE vs own converged`` (``ref_a`` for PT, ``obs_a`` for obscurances).
+   ``noise`` is the latter with the converged image's own noise removed,
+   ``sqrt(RMSE^2 - noise_conv^2)`` (independent errors add in quadrature).
+   RMSE is `obscura diff`'s: layer "final", all pixels, RGB.
+   The same numbers are also given without the emitter ("no emitter"): pixels
+   where ``ref_a`` has a channel above ``--emitter-threshold`` (1.0), dilated by
+   one pixel, are left out. The light's edge pixels carry anti-aliasing noise
+   of radiance ~17 that is the same for both integrators and dominates the
+   all-pixel RMSE at this resolution. These are computed by a small EXR reader
+   here, cross-checked against `obscura diff` on every image.
 4. Report
    (a) the sweep table;
    (b) equal time: for each obscurance point, the PT RMSE vs the reference
@@ -35,25 +44,30 @@ Method
        extrapolated as noise ~ 1/sqrt(spp) from the largest measured point), the
        time obscurances need to reach that noise against their own converged
        image (log-log interpolation, or extrapolation along the log-log slope of
-       the last three points, stated in the output), and the ratio of times;
+       the last three points; the output says which), and the ratio of times;
    (d) the obscurance bias = RMSE(obs_a, ref_a), the floor of its total error
-       (also with both images' noise removed), and the time at which PT's RMSE
-       falls below it.
+       (also with both images' noise removed), and the PT time to reach it;
+   (e) where the bias is: relative difference of the converged obscurances'
+       mean luminance against the reference on a 4x3 grid of the image.
 
 Timings come from a shared machine: compare numbers within one run; the ratios
 are what count. ``--quick`` is a ~1-minute smoke run (64x48, few spp).
 """
 
 import argparse
+import array
 import datetime
+import itertools
 import json
 import math
 import os
 import platform
 import resource
+import struct
 import subprocess
 import sys
 import time
+import zlib
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SCENE = "builtin:cornell-box"
@@ -63,6 +77,97 @@ T0 = time.time()
 def log(msg):
     print(f"[{time.time() - T0:7.1f} s] {msg}", file=sys.stderr, flush=True)
 
+
+# ---- A minimal EXR reader (scanline; NONE, ZIPS, ZIP; half/float) ------------
+
+def read_exr_layer(path, layer="final"):
+    """Returns (width, height, [R, G, B]) of one layer as float arrays."""
+    with open(path, "rb") as f:
+        d = f.read()
+    if d[:4] != b"\x76\x2f\x31\x01":
+        raise ValueError(f"{path}: not an EXR file")
+    p, attrs = 8, {}
+    while d[p] != 0:
+        e = d.index(b"\0", p)
+        name = d[p:e].decode()
+        e2 = d.index(b"\0", e + 1)
+        (n,) = struct.unpack_from("<i", d, e2 + 1)
+        attrs[name] = d[e2 + 5:e2 + 5 + n]
+        p = e2 + 5 + n
+    p += 1
+    chl, q, chans = attrs["channels"], 0, []
+    while chl[q] != 0:
+        e = chl.index(b"\0", q)
+        chans.append((chl[q:e].decode(), struct.unpack_from("<i", chl, e + 1)[0]))
+        q = e + 17
+    comp = attrs["compression"][0]
+    if comp not in (0, 2, 3):
+        raise ValueError(f"{path}: EXR compression {comp} not supported here")
+    x0, y0, x1, y1 = struct.unpack("<4i", attrs["dataWindow"])
+    w, h = x1 - x0 + 1, y1 - y0 + 1
+    lines = {0: 1, 2: 1, 3: 16}[comp]
+    size = {0: 4, 1: 2, 2: 4}
+    code = {0: "I", 1: "e", 2: "f"}
+    offsets = struct.unpack_from(f"<{(h + lines - 1) // lines}Q", d, p)
+    want = {f"{layer}.{c}": i for i, c in enumerate("RGB")}
+    out = [array.array("f", bytes(4 * w * h)) for _ in range(3)]
+    for off in offsets:
+        y, n = struct.unpack_from("<ii", d, off)
+        raw = d[off + 8:off + 8 + n]
+        nl = min(lines, y1 - y + 1)
+        if n < nl * w * sum(size[t] for _, t in chans):
+            t = zlib.decompress(raw)
+            # Undo the predictor: t[i] += t[i-1] - 128, with t[0] as stored.
+            t = bytes((v + 128) & 255 for v in itertools.accumulate(b - 128 for b in t))
+            half = (len(t) + 1) // 2
+            b = bytearray(len(t))
+            b[0::2], b[1::2] = t[:half], t[half:]
+            raw = bytes(b)
+        q = 0
+        for line in range(nl):
+            row = (y - y0 + line) * w
+            for name, pt in chans:
+                if name in want:
+                    out[want[name]][row:row + w] = array.array(
+                        "f", struct.unpack_from(f"<{w}{code[pt]}", raw, q))
+                q += w * size[pt]
+    return w, h, out
+
+
+class Image:
+    def __init__(self, path):
+        self.w, self.h, self.c = read_exr_layer(path)
+
+
+def emitter_mask(ref, threshold):
+    """Pixels where ref has a channel above threshold, dilated by one pixel."""
+    w, h = ref.w, ref.h
+    hot = [max(ref.c[0][i], ref.c[1][i], ref.c[2][i]) > threshold for i in range(w * h)]
+    mask = [False] * (w * h)
+    for i in (i for i, v in enumerate(hot) if v):
+        x, y = i % w, i // w
+        for yy in range(max(0, y - 1), min(h, y + 2)):
+            for xx in range(max(0, x - 1), min(w, x + 2)):
+                mask[yy * w + xx] = True
+    return mask
+
+
+def mse_pair(a, b, mask):
+    """(MSE over all pixels, MSE over pixels outside mask), RGB averaged."""
+    tot = kept = 0.0
+    nk = 0
+    ar, ag, ab = a.c
+    br, bg, bb = b.c
+    for i in range(a.w * a.h):
+        e = ((ar[i] - br[i]) ** 2 + (ag[i] - bg[i]) ** 2 + (ab[i] - bb[i]) ** 2) / 3
+        tot += e
+        if not mask[i]:
+            kept += e
+            nk += 1
+    return tot / (a.w * a.h), kept / max(nk, 1)
+
+
+# ---- Running obscura ------------------------------------------------------------
 
 def find_obscura(path):
     if path:
@@ -78,41 +183,35 @@ class Runner:
     def __init__(self, args):
         self.exe = find_obscura(args.obscura)
         self.args = args
-        self.out = args.out
-        os.makedirs(self.out, exist_ok=True)
+        os.makedirs(args.out, exist_ok=True)
 
     def render(self, name, integrator, spp, seed, png=False):
-        """Render one image; returns dict with seconds, cpu, rays, exr path."""
         a = self.args
-        exr = os.path.join(self.out, name + ".exr")
-        stats = os.path.join(self.out, name + ".json")
-        cmd = [self.exe, "render", SCENE, "--integrator", integrator,
-               "--spp", str(spp), "--width", str(a.width), "--height", str(a.height),
-               "--seed", str(seed), "-o", exr, "--stats-json", stats]
+        exr = os.path.join(a.out, name + ".exr")
+        stats = os.path.join(a.out, name + ".json")
+        cmd = [self.exe, "render", SCENE, "--integrator", integrator, "--spp", str(spp),
+               "--width", str(a.width), "--height", str(a.height), "--seed", str(seed),
+               "-o", exr, "--stats-json", stats]
         if integrator == "obscurance":
             cmd += ["--obs-rays", str(a.obs_rays)]
         if a.threads:
             cmd += ["--threads", str(a.threads)]
         if png:
-            cmd += ["-o", os.path.join(self.out, name + ".png")]
+            cmd += ["-o", os.path.join(a.out, name + ".png")]
         before = resource.getrusage(resource.RUSAGE_CHILDREN)
         proc = subprocess.run(cmd, capture_output=True, text=True)
         after = resource.getrusage(resource.RUSAGE_CHILDREN)
         if proc.returncode != 0:
-            sys.exit(f"compare_pt.py: render failed ({proc.returncode}): {' '.join(cmd)}\n"
-                     f"{proc.stderr}")
+            sys.exit(f"compare_pt.py: render failed ({proc.returncode}): {' '.join(cmd)}\n{proc.stderr}")
         with open(stats) as f:
             s = json.load(f)
         if s.get("dropped_samples", 0):
             log(f"warning: {name}: {s['dropped_samples']} dropped samples")
-        cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
-        return {"name": name, "integrator": integrator, "spp": spp, "seed": seed,
-                "seconds": float(s["seconds"]), "build_seconds": float(s.get("build_seconds", 0)),
-                "cpu": cpu, "rays": int(s["rays"]["total"]), "mrays_per_s": float(s["mrays_per_s"]),
-                "dropped": int(s.get("dropped_samples", 0)), "exr": exr}
+        return {"spp": spp, "seed": seed, "exr": exr, "seconds": float(s["seconds"]),
+                "cpu": (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime),
+                "mrays_per_s": float(s["mrays_per_s"])}
 
-    def rmse(self, a, b):
-        """RMSE of image a against reference b, layer "final"."""
+    def diff_rmse(self, a, b):
         proc = subprocess.run([self.exe, "diff", a, b, "--json"], capture_output=True, text=True)
         if proc.returncode != 0:
             sys.exit(f"compare_pt.py: diff failed: {a} {b}\n{proc.stderr}")
@@ -123,6 +222,17 @@ class Runner:
                 return float(layer["rmse"])
         sys.exit(f"compare_pt.py: no 'final' layer in diff of {a} {b}")
 
+    def compare(self, a_path, a_img, b_path, b_img, mask):
+        """(MSE all pixels from obscura diff, MSE without emitter); checks the two agree."""
+        rmse = self.diff_rmse(a_path, b_path)
+        mse_all, mse_kept = mse_pair(a_img, b_img, mask)
+        if abs(math.sqrt(mse_all) - rmse) > 1e-4 * max(rmse, 1e-3):
+            sys.exit(f"compare_pt.py: RMSE mismatch {a_path} vs {b_path}: obscura diff {rmse}, "
+                     f"this script {math.sqrt(mse_all)}")
+        return rmse * rmse, mse_kept
+
+
+# ---- Curves ----------------------------------------------------------------------
 
 def remove_noise(rmse, noise):
     """sqrt(rmse^2 - noise^2), or None when the noise explains it all."""
@@ -130,50 +240,48 @@ def remove_noise(rmse, noise):
     return math.sqrt(d) if d > 0 else None
 
 
+def _slope(pts):
+    sx = [math.log(p[0]) for p in pts]
+    sy = [math.log(p[1]) for p in pts]
+    mx, my = sum(sx) / len(sx), sum(sy) / len(sy)
+    den = sum((a - mx) ** 2 for a in sx)
+    return (sum((a - mx) * (b - my) for a, b in zip(sx, sy)) / den if den else 0.0), mx, my
+
+
 def loglog(xs, ys, x, tail=3):
-    """Piecewise log-log interpolation of y(x); outside the range, extrapolate
-    along the least-squares log-log slope of the nearest `tail` points.
-    Returns (y, how) where how is 'interpolated' or 'extrapolated (slope s)'."""
+    """y at x: piecewise log-log interpolation over the points sorted by x;
+    outside their range, extrapolation along the log-log slope of the nearest
+    `tail` points. Returns (y, how)."""
     pts = sorted((a, b) for a, b in zip(xs, ys) if a and b and a > 0 and b > 0)
     if len(pts) < 2:
         return None, "n/a"
-    lx = [math.log(p[0]) for p in pts]
-    ly = [math.log(p[1]) for p in pts]
-    t = math.log(x)
-    if lx[0] <= t <= lx[-1]:
-        for i in range(len(pts) - 1):
-            if lx[i] <= t <= lx[i + 1]:
-                f = 0.0 if lx[i + 1] == lx[i] else (t - lx[i]) / (lx[i + 1] - lx[i])
-                return math.exp(ly[i] + f * (ly[i + 1] - ly[i])), "interpolated"
-    sel = slice(0, tail) if t < lx[0] else slice(-tail, None)
-    sx, sy = lx[sel], ly[sel]
-    mx, my = sum(sx) / len(sx), sum(sy) / len(sy)
-    den = sum((a - mx) ** 2 for a in sx)
-    slope = sum((a - mx) * (b - my) for a, b in zip(sx, sy)) / den if den else -0.5
-    return math.exp(my + slope * (t - mx)), f"extrapolated (log-log slope {slope:.2f})"
+    for (x0, y0), (x1, y1) in zip(pts, pts[1:]):
+        if x0 <= x <= x1:
+            f = 0.0 if x1 == x0 else math.log(x / x0) / math.log(x1 / x0)
+            return math.exp(math.log(y0) + f * math.log(y1 / y0)), "interpolated"
+    sel = pts[:tail] if x < pts[0][0] else pts[-tail:]
+    s, mx, my = _slope(sel)
+    return math.exp(my + s * (math.log(x) - mx)), f"extrapolated (log-log slope {s:.2f})"
 
 
 def inverse_loglog(xs, ys, y, tail=3):
-    """x at which the (decreasing) y(x) reaches y: interpolate along the sweep
-    order, else extrapolate along the log-log slope of the last `tail` points."""
+    """x at which the decreasing y(x) reaches y: interpolation along the sweep
+    order, else extrapolation along the log-log slope of the last `tail` points."""
     pts = [(a, b) for a, b in zip(xs, ys) if a and b and a > 0 and b > 0]
     if len(pts) < 2:
         return None, "n/a"
-    ly_t = math.log(y)
     for (x0, y0), (x1, y1) in zip(pts, pts[1:]):
         if min(y0, y1) <= y <= max(y0, y1) and y0 != y1:
-            f = (ly_t - math.log(y0)) / (math.log(y1) - math.log(y0))
-            return math.exp(math.log(x0) + f * (math.log(x1) - math.log(x0))), "interpolated"
+            f = math.log(y / y0) / math.log(y1 / y0)
+            return math.exp(math.log(x0) + f * math.log(x1 / x0)), "interpolated"
     sel = pts[-tail:] if y < pts[-1][1] else pts[:tail]
-    sx = [math.log(p[0]) for p in sel]
-    sy = [math.log(p[1]) for p in sel]
-    mx, my = sum(sx) / len(sx), sum(sy) / len(sy)
-    den = sum((a - mx) ** 2 for a in sx)
-    slope = sum((a - mx) * (b - my) for a, b in zip(sx, sy)) / den if den else 0.0
-    if slope >= 0:
-        return None, f"not reached (log-log slope {slope:.2f})"
-    return math.exp(mx + (ly_t - my) / slope), f"extrapolated (log-log slope {slope:.2f})"
+    s, mx, my = _slope(sel)
+    if s >= 0:
+        return None, f"not reached (log-log slope {s:.2f})"
+    return math.exp(mx + (math.log(y) - my) / s), f"extrapolated (log-log slope {s:.2f})"
 
+
+# ---- Report helpers ----------------------------------------------------------------
 
 def fmt(x, digits=4):
     if x is None:
@@ -216,8 +324,8 @@ def commit():
     return head + (" (working tree has uncommitted changes)" if dirty else "")
 
 
-def powers(lo, hi):
-    out, n = [], lo
+def powers(hi):
+    out, n = [], 1
     while n <= hi:
         out.append(n)
         n *= 2
@@ -231,15 +339,18 @@ def main():
     p.add_argument("--height", type=int, default=150)
     p.add_argument("--obs-rays", type=int, default=5)
     p.add_argument("--threads", type=int, default=0, help="pass --threads to obscura (0: its default)")
-    p.add_argument("--ref-seconds", type=float, default=400,
-                   help="target time of both PT reference halves together (default 400)")
+    p.add_argument("--ref-seconds", type=float, default=360,
+                   help="target time of both PT reference halves together (default 360)")
     p.add_argument("--ref-spp", type=int, default=0, help="spp of each PT reference half (overrides --ref-seconds)")
-    p.add_argument("--obs-conv-seconds", type=float, default=100,
-                   help="target time of both converged obscurance images together (default 100)")
+    p.add_argument("--obs-conv-seconds", type=float, default=120,
+                   help="target time of both converged obscurance images together (default 120)")
     p.add_argument("--obs-conv-spp", type=int, default=0, help="spp of each converged obscurance image")
     p.add_argument("--pt-max-spp", type=int, default=1024)
     p.add_argument("--obs-max-spp", type=int, default=256)
+    p.add_argument("--repeat-4-upto", type=int, default=64, help="4 seeds per point up to this spp (default 64)")
+    p.add_argument("--repeat-2-upto", type=int, default=256, help="2 seeds per point up to this spp (default 256)")
     p.add_argument("--probe-spp", type=int, default=16)
+    p.add_argument("--emitter-threshold", type=float, default=1.0)
     p.add_argument("--out", default=os.path.join(REPO, "bench", "out", "compare_pt"),
                    help="folder for images and stats (default bench/out/compare_pt, gitignored)")
     p.add_argument("--markdown", help="also write the markdown report to this file")
@@ -249,10 +360,12 @@ def main():
         a.width, a.height = 64, 48
         a.ref_seconds, a.obs_conv_seconds = 16, 8
         a.pt_max_spp, a.obs_max_spp, a.probe_spp = 64, 32, 4
+        a.repeat_4_upto, a.repeat_2_upto = 8, 32
         if a.out == p.get_default("out"):
             a.out += "-quick"
 
     r = Runner(a)
+    exe_mtime = os.path.getmtime(r.exe)
     date = datetime.datetime.now().astimezone().strftime("%Y-%m-%d %H:%M %Z")
     mach, rev = machine(), commit()
     log(f"obscura: {r.exe}; output in {a.out}")
@@ -266,131 +379,185 @@ def main():
     ref_spp = a.ref_spp or max(64, int(pt_rate * a.ref_seconds / 2) // 64 * 64)
     conv_spp = a.obs_conv_spp or max(64, int(ob_rate * a.obs_conv_seconds / 2) // 64 * 64)
 
-    # 1. PT reference halves.
+    # 1. PT reference halves; 2. converged obscurances.
     log(f"PT reference: 2 x {ref_spp} spp (~{2 * ref_spp / pt_rate:.0f} s)")
     ref_a = r.render("ref_pt_a", "pathtrace", ref_spp, 1001, png=True)
     ref_b = r.render("ref_pt_b", "pathtrace", ref_spp, 1002, png=True)
-    rmse_ref_ab = r.rmse(ref_a["exr"], ref_b["exr"])
-    noise_ref = rmse_ref_ab / math.sqrt(2)
-
-    # 2. Converged obscurances.
-    log(f"converged obscurances: 2 x {conv_spp} spp x {a.obs_rays} rays")
+    log(f"converged obscurances: 2 x {conv_spp} spp x {a.obs_rays} rays (~{2 * conv_spp / ob_rate:.0f} s)")
     conv_a = r.render("conv_obs_a", "obscurance", conv_spp, 2001, png=True)
     conv_b = r.render("conv_obs_b", "obscurance", conv_spp, 2002, png=True)
-    rmse_conv_ab = r.rmse(conv_a["exr"], conv_b["exr"])
-    noise_conv = rmse_conv_ab / math.sqrt(2)
+    img = {k: Image(v["exr"]) for k, v in
+           (("ref_a", ref_a), ("ref_b", ref_b), ("conv_a", conv_a), ("conv_b", conv_b))}
+    mask = emitter_mask(img["ref_a"], a.emitter_threshold)
+    n_masked = sum(mask)
+    m = r.compare(ref_a["exr"], img["ref_a"], ref_b["exr"], img["ref_b"], mask)
+    rmse_ref_ab = [math.sqrt(x) for x in m]
+    noise_ref = [x / math.sqrt(2) for x in rmse_ref_ab]
+    m = r.compare(conv_a["exr"], img["conv_a"], conv_b["exr"], img["conv_b"], mask)
+    rmse_conv_ab = [math.sqrt(x) for x in m]
+    noise_conv = [x / math.sqrt(2) for x in rmse_conv_ab]
+    m = r.compare(conv_a["exr"], img["conv_a"], ref_a["exr"], img["ref_a"], mask)
+    bias = [math.sqrt(x) for x in m]
+    log(f"noise_ref {noise_ref[0]:.5f}, noise_conv {noise_conv[0]:.5f}, bias {bias[0]:.5f} "
+        f"({n_masked} emitter pixels masked)")
 
-    # 3. Interleaved sweep.
-    def point(integrator, spp, seed):
-        tag = "pt" if integrator == "pathtrace" else "obs"
-        res = r.render(f"sweep_{tag}_{spp:05d}", integrator, spp, seed, png=True)
-        res["rmse_ref"] = r.rmse(res["exr"], ref_a["exr"])
-        if integrator == "pathtrace":
-            res["rmse_own"], res["noise"] = res["rmse_ref"], remove_noise(res["rmse_ref"], noise_ref)
-        else:
-            res["rmse_own"] = r.rmse(res["exr"], conv_a["exr"])
-            res["noise"] = remove_noise(res["rmse_own"], noise_conv)
-        log(f"{integrator:10s} {spp:5d} spp: {res['seconds']:.3f} s, RMSE vs ref {res['rmse_ref']:.5f}, "
-            f"noise {fmt(res['noise'])}")
-        return res
+    # 3. Interleaved sweep. k = 0: all pixels, k = 1: without the emitter.
+    def seeds_for(spp):
+        return 4 if spp <= a.repeat_4_upto else 2 if spp <= a.repeat_2_upto else 1
+
+    def point(integrator, spp, seed0):
+        pt_ = integrator == "pathtrace"
+        tag = "pt" if pt_ else "obs"
+        runs, ref_mse, own_mse = [], [0.0, 0.0], [0.0, 0.0]
+        for j in range(seeds_for(spp)):
+            res = r.render(f"sweep_{tag}_{spp:05d}_{j}", integrator, spp, seed0 + 10000 * j, png=(j == 0))
+            im = Image(res["exr"])
+            mr = r.compare(res["exr"], im, ref_a["exr"], img["ref_a"], mask)
+            mo = mr if pt_ else r.compare(res["exr"], im, conv_a["exr"], img["conv_a"], mask)
+            for k in range(2):
+                ref_mse[k] += mr[k]
+                own_mse[k] += mo[k]
+            runs.append(res)
+        n = len(runs)
+        conv_noise = noise_ref if pt_ else noise_conv
+        x = {"integrator": integrator, "spp": spp, "seeds": n,
+             "seconds": sum(q["seconds"] for q in runs) / n, "cpu": sum(q["cpu"] for q in runs) / n,
+             "mrays_per_s": sum(q["mrays_per_s"] for q in runs) / n,
+             "rmse_ref": [math.sqrt(v / n) for v in ref_mse],
+             "rmse_own": [math.sqrt(v / n) for v in own_mse]}
+        x["noise"] = [remove_noise(x["rmse_own"][k], conv_noise[k]) for k in range(2)]
+        log(f"{integrator:10s} {spp:5d} spp x {n} seeds: {x['seconds']:.3f} s, RMSE vs ref "
+            f"{x['rmse_ref'][0]:.5f} ({x['rmse_ref'][1]:.5f} no emitter), noise {fmt(x['noise'][0])}")
+        return x
 
     pt, ob = [], []
-    pt_list, ob_list = powers(1, a.pt_max_spp), powers(1, a.obs_max_spp)
+    pt_list, ob_list = powers(a.pt_max_spp), powers(a.obs_max_spp)
     for i, spp in enumerate(sorted(set(pt_list) | set(ob_list))):
         if spp in pt_list:
             pt.append(point("pathtrace", spp, 101 + i))
         if spp in ob_list:
             ob.append(point("obscurance", spp, 201 + i))
 
-    # PT noise at 1024 spp.
-    big = max((x for x in pt if x["noise"]), key=lambda x: x["spp"])
+    # PT noise at 1024 spp, per metric.
     pt1024 = next((x for x in pt if x["spp"] == 1024), None)
-    if pt1024 and pt1024["noise"]:
-        target, target_how, t_pt1024 = pt1024["noise"], "measured at 1024 spp", pt1024["seconds"]
+    targets = []
+    for k in range(2):
+        if pt1024 and pt1024["noise"][k]:
+            targets.append((pt1024["noise"][k], "measured at 1024 spp"))
+        else:
+            big = max((x for x in pt if x["noise"][k]), key=lambda x: x["spp"])
+            targets.append((big["noise"][k] * math.sqrt(big["spp"] / 1024),
+                            f"extrapolated from {big['spp']} spp as noise ~ 1/sqrt(spp)"))
+    if pt1024:
+        t_pt1024, t_how = pt1024["seconds"], "measured"
     else:
-        target = big["noise"] * math.sqrt(big["spp"] / 1024)
-        t_pt1024 = big["seconds"] * 1024 / big["spp"]
-        target_how = (f"extrapolated from {big['spp']} spp as noise ~ 1/sqrt(spp); "
-                      f"time extrapolated linearly in spp")
+        t_pt1024 = pt[-1]["seconds"] * 1024 / pt[-1]["spp"]
+        t_how = f"extrapolated linearly in spp from {pt[-1]['spp']} spp"
 
-    # Extend the obscurance sweep while its noise is above the target and the
-    # converged image is still at least 2x the spp.
-    i = len(ob_list) + len(pt_list)
-    while ob[-1]["noise"] and ob[-1]["noise"] > target and ob[-1]["spp"] * 4 <= conv_spp:
+    # Extend the obscurance sweep while its noise is above a target and the
+    # converged image still has at least 4x the spp.
+    i = len(pt_list) + len(ob_list)
+    while (any(ob[-1]["noise"][k] and ob[-1]["noise"][k] > targets[k][0] for k in range(2))
+           and ob[-1]["spp"] * 8 <= conv_spp):
         i += 1
         ob.append(point("obscurance", ob[-1]["spp"] * 2, 201 + i))
 
-    # ---- Report ------------------------------------------------------------
-    md = []
-    md.append(f"### Run of {date}, commit {rev}")
-    md.append("")
+    # ---- Report ------------------------------------------------------------------
+    md = [f"### Run of {date}, commit {rev}", ""]
     md.append(f"- Machine: {mach}")
-    md.append(f"- Binary: `{os.path.relpath(r.exe, REPO)}`; scene `{SCENE}`, {a.width}x{a.height}, "
-              f"obscurances with {a.obs_rays} rays per hit, default sampler (halton) and settings, "
+    built = datetime.datetime.fromtimestamp(exe_mtime).astimezone().strftime("%Y-%m-%d %H:%M %Z")
+    md.append(f"- Binary `{os.path.relpath(r.exe, REPO)}` (built {built}; the commit above is HEAD when the "
+              f"run started); scene `{SCENE}`, {a.width}x{a.height}, "
+              f"obscurances with {a.obs_rays} rays per hit; default sampler (halton) and settings; "
               f"threads {'default (all cores)' if not a.threads else a.threads}"
-              + (", **--quick smoke run**" if a.quick else ""))
-    md.append(f"- PT reference: 2 x {ref_spp} spp (seeds 1001/1002), {ref_a['seconds']:.1f} s + "
-              f"{ref_b['seconds']:.1f} s; RMSE(ref_a, ref_b) = {fmt(rmse_ref_ab)}, "
-              f"noise_ref = {fmt(noise_ref)} (ref_a is the reference)")
-    md.append(f"- Converged obscurances: 2 x {conv_spp} spp (seeds 2001/2002), {conv_a['seconds']:.1f} s + "
-              f"{conv_b['seconds']:.1f} s; RMSE(obs_a, obs_b) = {fmt(rmse_conv_ab)}, "
-              f"noise_conv = {fmt(noise_conv)}")
-    md.append(f"- Seconds: render time from `--stats-json` (BVH build excluded); cpu s: user+sys of "
-              f"the process. Shared machine: compare within this run.")
-    md.append("")
-    md.append("#### (a) Sweep")
-    md.append("")
+              + ("; **--quick smoke run**" if a.quick else ""))
+    md.append(f"- PT reference ref_a: {ref_spp} spp (seed 1001, {ref_a['seconds']:.1f} s); second half "
+              f"ref_b seed 1002 ({ref_b['seconds']:.1f} s). RMSE(ref_a, ref_b) = {fmt(rmse_ref_ab[0])} "
+              f"({fmt(rmse_ref_ab[1])} no emitter); noise_ref = {fmt(noise_ref[0])} ({fmt(noise_ref[1])})")
+    md.append(f"- Converged obscurances obs_a: {conv_spp} spp (seed 2001, {conv_a['seconds']:.1f} s); "
+              f"obs_b seed 2002 ({conv_b['seconds']:.1f} s). RMSE(obs_a, obs_b) = {fmt(rmse_conv_ab[0])} "
+              f"({fmt(rmse_conv_ab[1])} no emitter); noise_conv = {fmt(noise_conv[0])} ({fmt(noise_conv[1])})")
+    md.append(f"- \"no emitter\": {n_masked} of {a.width * a.height} pixels left out (ref_a channel > "
+              f"{a.emitter_threshold:g}, dilated by 1 pixel). Seconds: render time from `--stats-json` "
+              f"(BVH build excluded); cpu s: user+sys of the process. Shared machine: compare within "
+              f"this run.")
+    if os.path.getmtime(r.exe) != exe_mtime:
+        md.append("- **Warning: the binary was rebuilt during this run**; images and times may mix "
+                  "two builds.")
+        log("warning: the obscura binary changed during the run")
+    md += ["", "#### (a) Sweep", ""]
     rows = []
-    for x in sorted(pt + ob, key=lambda x: (x["integrator"] != "pathtrace", x["spp"])):
-        rows.append(["PT" if x["integrator"] == "pathtrace" else "obscurance", x["spp"],
+    for x in pt + ob:
+        rows.append(["PT" if x["integrator"] == "pathtrace" else "obscurance", x["spp"], x["seeds"],
                      f"{x['seconds']:.3f}", f"{x['cpu']:.2f}", f"{x['mrays_per_s']:.2f}",
-                     fmt(x["rmse_ref"]), fmt(x["rmse_own"]), fmt(x["noise"])])
-    md.append(table(["integrator", "spp", "seconds", "cpu s", "Mrays/s", "RMSE vs PT ref",
-                     "RMSE vs own converged", "noise"], rows))
-    md.append("")
-    md.append("noise = sqrt(RMSE vs own converged^2 - noise of that converged image^2); "
-              "for PT the own converged image is the PT reference.")
-    md.append("")
+                     fmt(x["rmse_ref"][0]), fmt(x["rmse_own"][0]), fmt(x["noise"][0]),
+                     fmt(x["rmse_ref"][1]), fmt(x["noise"][1])])
+    md.append(table(["integrator", "spp", "seeds", "seconds", "cpu s", "Mrays/s", "RMSE vs PT ref",
+                     "RMSE vs own converged", "noise", "RMSE vs PT ref, no emitter",
+                     "noise, no emitter"], rows))
+    md += ["", "noise = sqrt(RMSE vs own converged^2 - that converged image's noise^2); for PT the "
+           "own converged image is the PT reference, so its RMSE columns are the same.", ""]
 
-    md.append("#### (b) Equal time: total error vs the PT reference")
-    md.append("")
-    pts_t, pts_e = [x["seconds"] for x in pt], [x["rmse_ref"] for x in pt]
+    md += ["#### (b) Equal time: total error vs the PT reference", ""]
+    pts_t = [x["seconds"] for x in pt]
     rows = []
     for x in ob:
-        e_pt, how = loglog(pts_t, pts_e, x["seconds"])
-        rows.append([x["spp"], f"{x['seconds']:.3f}", fmt(x["rmse_ref"]), fmt(e_pt),
-                     fmt(x["rmse_ref"] / e_pt if e_pt else None), how])
+        row = [x["spp"], f"{x['seconds']:.3f}"]
+        hows = set()
+        for k in range(2):
+            e_pt, how = loglog(pts_t, [y["rmse_ref"][k] for y in pt], x["seconds"])
+            hows.add(how)
+            row += [fmt(x["rmse_ref"][k]), fmt(e_pt), fmt(x["rmse_ref"][k] / e_pt if e_pt else None)]
+        rows.append(row + ["; ".join(sorted(hows))])
     md.append(table(["obscurance spp", "seconds", "obscurance RMSE", "PT RMSE at same time",
-                     "ratio obs/PT", "PT value"], rows))
-    md.append("")
-
-    md.append("#### (c) Time to PT-1024 noise")
-    md.append("")
-    t_ob, how_ob = inverse_loglog([x["seconds"] for x in ob], [x["noise"] for x in ob], target)
-    spp_ob, _ = inverse_loglog([x["spp"] for x in ob], [x["noise"] for x in ob], target)
-    rows = [["PT noise at 1024 spp", fmt(target), target_how],
-            ["PT time for 1024 spp", f"{t_pt1024:.2f} s", "measured" if pt1024 else "extrapolated"],
-            ["obscurance time to the same noise (vs own converged)",
-             f"{t_ob:.3f} s (~{spp_ob:.0f} spp)" if t_ob else "n/a", how_ob],
-            ["time ratio PT / obscurances", fmt(t_pt1024 / t_ob if t_ob else None), ""]]
+                     "ratio obs/PT", "obs RMSE, no emitter", "PT, no emitter", "ratio, no emitter",
+                     "PT value"], rows))
+    md += ["", "#### (c) Time to the PT noise at 1024 spp", ""]
+    rows = [["PT time for 1024 spp", f"{t_pt1024:.2f} s", t_how]]
+    for k, label in ((0, "all pixels"), (1, "no emitter")):
+        target, how = targets[k]
+        noise_k = [x["noise"][k] for x in ob]
+        t_ob, how_ob = inverse_loglog([x["seconds"] for x in ob], noise_k, target)
+        spp_ob, _ = inverse_loglog([x["spp"] for x in ob], noise_k, target)
+        rows.append([f"PT noise at 1024 spp ({label})", fmt(target), how])
+        rows.append([f"obscurance time to that noise vs own converged ({label})",
+                     f"{t_ob:.3f} s (~{spp_ob:.0f} spp)" if t_ob and spp_ob else "n/a", how_ob])
+        rows.append([f"time ratio PT / obscurances ({label})",
+                     fmt(t_pt1024 / t_ob if t_ob else None), ""])
     md.append(table(["quantity", "value", "how"], rows))
-    md.append("")
-
-    md.append("#### (d) Obscurance bias (floor of its total error)")
-    md.append("")
-    bias = r.rmse(conv_a["exr"], ref_a["exr"])
-    bias_clean = remove_noise(bias, math.hypot(noise_ref, noise_conv))
-    t_cross, how_cross = inverse_loglog(pts_t, pts_e, bias)
-    spp_cross, _ = inverse_loglog([x["spp"] for x in pt], pts_e, bias)
-    rows = [["RMSE(obs_a, ref_a)", fmt(bias), f"converged obscurances ({conv_spp} spp) vs PT reference"],
-            ["bias with both noises removed", fmt(bias_clean),
-             "sqrt(RMSE^2 - noise_ref^2 - noise_conv^2)"],
-            ["PT time to reach that RMSE",
-             f"{t_cross:.3f} s (~{spp_cross:.0f} spp)" if t_cross else "n/a", how_cross]]
-    md.append(table(["quantity", "value", "note"], rows))
-    md.append("")
-    md.append(f"Images: `{os.path.relpath(a.out, REPO)}/` (EXR + PNG for references, converged "
-              f"obscurances and every sweep point). Total script time {time.time() - T0:.0f} s.")
+    md += ["", "#### (d) Obscurance bias (floor of its total error)", ""]
+    rows = []
+    for k, label in ((0, "all pixels"), (1, "no emitter")):
+        clean = remove_noise(bias[k], math.hypot(noise_ref[k], noise_conv[k]))
+        t_x, how_x = inverse_loglog(pts_t, [y["rmse_ref"][k] for y in pt], bias[k])
+        spp_x, _ = inverse_loglog([y["spp"] for y in pt], [y["rmse_ref"][k] for y in pt], bias[k])
+        rows.append([label, fmt(bias[k]), fmt(clean),
+                     f"{t_x:.3f} s (~{spp_x:.0f} spp), {how_x}" if t_x and spp_x else f"n/a, {how_x}"])
+    md.append(table(["pixels", "RMSE(obs_a, ref_a)", "with both noises removed",
+                     "PT time to reach that RMSE"], rows))
+    md += ["", "#### (e) Where the bias is: converged obscurances vs PT reference, mean luminance", ""]
+    ra, ca = img["ref_a"], img["conv_a"]
+    gx, gy = 4, 3
+    sums = [[[0.0, 0.0] for _ in range(gx)] for _ in range(gy)]
+    tot = [0.0, 0.0]
+    for i in range(ra.w * ra.h):
+        if mask[i]:
+            continue
+        cx, cy = (i % ra.w) * gx // ra.w, (i // ra.w) * gy // ra.h
+        lr = sum(ra.c[c][i] for c in range(3)) / 3
+        lo = sum(ca.c[c][i] for c in range(3)) / 3
+        sums[cy][cx][0] += lr
+        sums[cy][cx][1] += lo
+        tot[0] += lr
+        tot[1] += lo
+    rows = [[["top", "middle", "bottom"][y]] +
+            [f"{100 * (s[1] / s[0] - 1):+.1f}%" if s[0] > 0 else "n/a" for s in sums[y]] for y in range(gy)]
+    md.append(table(["rows \\ columns", "left", "centre-left", "centre-right", "right"], rows))
+    md += ["", f"(obscurance / PT - 1 of the mean luminance (R+G+B)/3 in each cell of a {gx}x{gy} "
+           f"grid, emitter pixels left out; whole image {100 * (tot[1] / tot[0] - 1):+.1f}%)", ""]
+    md.append(f"Images: `{os.path.relpath(a.out, REPO)}/` (EXR + PNG of the references, the converged "
+              f"obscurances and the first seed of every sweep point). Total script time "
+              f"{time.time() - T0:.0f} s.")
     text = "\n".join(md)
     print(text)
     if a.markdown:
