@@ -88,9 +88,11 @@ int run_render(const RenderOptions& o) {
   const float dmax = obscurance.dmax ? *obscurance.dmax : default_dmax(scene.bounds());
   const double mrays = result.rays.total() / result.seconds / 1e6;
   std::fprintf(stderr,
-               "obscura: %s %ux%u, %u spp, %u obscurance rays: %.3f s (+%.3f s BVH build), %s rays (camera %s, "
+               "obscura: %s %ux%u, %u spp%s: %.3f s (+%.3f s BVH build), %s rays (camera %s, "
                "shadow %s, obscurance %s, specular %s, bounce %s), %.2f Mrays/s\n",
-               render.integrator.c_str(), render.width, render.height, render.spp, obscurance.rays, result.seconds,
+               render.integrator.c_str(), render.width, render.height, render.spp,
+               render.integrator == "pathtrace" ? "" : (", " + std::to_string(obscurance.rays) + " obscurance rays").c_str(),
+               result.seconds,
                scene.build_seconds(), format_count(result.rays.total()).c_str(),
                format_count(result.rays.camera).c_str(), format_count(result.rays.shadow).c_str(),
                format_count(result.rays.obscurance).c_str(), format_count(result.rays.specular).c_str(),

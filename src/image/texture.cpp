@@ -123,6 +123,19 @@ Texture decode_texture(const std::vector<uint8_t>& bytes, const std::string& nam
   const auto fail = [&] {
     return InputError(name, "", std::string("cannot decode texture: ") + stbi_failure_reason());
   };
+  // stb_image allocates what the header declares and zero-fills missing data, so a 64-byte file
+  // can ask for gigabytes. Refuse sizes no real texture has, and headers that promise far more
+  // texels than the file could hold even at the best compression ratios seen in practice.
+  if (!stbi_info_from_memory(data, size, &width, &height, &channels)) throw fail();
+  constexpr uint64_t kMaxTexels = uint64_t{1} << 26;  // 8192 x 8192
+  constexpr uint64_t kMaxTexelsPerByte = 16384;  // deflate tops out near 1032:1, x 8 for 1-bit PNG
+  const uint64_t texels = uint64_t(width) * uint64_t(height);
+  if (texels > kMaxTexels)
+    throw InputError(name, "", "texture is " + std::to_string(width) + "x" + std::to_string(height) +
+                                   ", larger than the 8192x8192 limit");
+  if (texels > kMaxTexelsPerByte * bytes.size() + (uint64_t{1} << 16))
+    throw InputError(name, "", "texture header declares " + std::to_string(width) + "x" + std::to_string(height) +
+                                   " texels, more than a " + std::to_string(bytes.size()) + "-byte file can hold");
 
   if (stbi_is_hdr_from_memory(data, size)) {  // Radiance .hdr is already linear
     std::unique_ptr<float, StbFree> pixels(stbi_loadf_from_memory(data, size, &width, &height, &channels, 0));

@@ -453,7 +453,9 @@ class SceneReader {
     int64_t segments = 64;
     if (const json* s = find(j, "segments")) {
       segments = integer(*s, child(path, "segments"));
-      if (segments < 4 || segments > 8192) fail(child(path, "segments"), "segments must be in [4, 8192]");
+      // 1024 segments are half a million triangles: finer than any sphere needs, and a bound
+      // that keeps an 80-byte scene from asking for gigabytes.
+      if (segments < 4 || segments > 1024) fail(child(path, "segments"), "segments must be in [4, 1024]");
     }
     const bool inward = find(j, "inward") ? boolean(j["inward"], child(path, "inward")) : false;
     const int lon = static_cast<int>(segments);

@@ -443,7 +443,9 @@ TEST(SceneLoader, DispatchesByName) {
   ASSERT_EQ(mesh.directional_lights.size(), 1u);
   EXPECT_NEAR(length(mesh.directional_lights[0].direction), 1.0f, 1e-6f);
   EXPECT_LT(mesh.directional_lights[0].direction.y, 0);
-  EXPECT_FLOAT_EQ(mesh.directional_lights[0].irradiance.g, 3.0f);
+  EXPECT_FLOAT_EQ(mesh.directional_lights[0].irradiance.g, 2.0f);
+  // Without emitters of its own a bare model gets a fixed ambient intensity (see scene_loader.cpp).
+  EXPECT_EQ(mesh.settings["obscurance"]["ambient_intensity"], 0.5);
   ASSERT_TRUE(mesh.camera.has_value());
   // The camera sees the whole bounding sphere: distance * sin(fov / 2) >= radius.
   const Bounds3 b = mesh.bounds();
