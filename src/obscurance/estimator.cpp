@@ -44,25 +44,32 @@ ObscuranceEstimate ObscuranceEstimator::estimate(Vec3 p, Vec3 ng, Vec3 ns, uint6
   const Vec3 origin = offset_origin(p, ng);  // every traced direction is on the side of ng
   const bool step = falloff_.is_step();
   uint32_t traced = 0;
-  for (uint32_t i = 0; i < n; ++i) {
-    const Vec3 dir = frame.to_world(cosine_hemisphere(u[i]));
-    Rgb value(0.0f);  // a direction below the geometric surface is blocked by the surface itself
-    if (dot(dir, ng) > 0) {
-      const Ray ray{origin, dir, dmax_};
-      ++traced;
-      Hit hit;
-      if (step) {
-        if (!scene_.occluded(ray)) value = open_value_;
-      } else if (!scene_.intersect(ray, &hit)) {
-        value = open_value_;
-      } else {
-        const float rho = falloff_(hit.t, dmax_);
-        value = color_bleeding_ ? reflectivity_at(ray, hit) * rho : Rgb(rho);
+  constexpr uint32_t kBatch = 16;
+  Vec3 dirs[kBatch];
+  for (uint32_t first = 0; first < n; first += kBatch) {
+    const uint32_t count = std::min(kBatch, n - first);
+    // Directions first, in a loop of plain arithmetic the compiler can vectorise...
+    for (uint32_t k = 0; k < count; ++k) dirs[k] = frame.to_world(cosine_hemisphere(u[first + k]));
+    // ...then the rays. A direction below the geometric surface is blocked by the surface itself.
+    for (uint32_t k = 0; k < count; ++k) {
+      Rgb value(0.0f);
+      if (dot(dirs[k], ng) > 0) {
+        const Ray ray{origin, dirs[k], dmax_};
+        ++traced;
+        Hit hit;
+        if (step) {
+          if (!scene_.occluded(ray)) value = open_value_;
+        } else if (!scene_.intersect(ray, &hit)) {
+          value = open_value_;
+        } else {
+          const float rho = falloff_(hit.t, dmax_);
+          value = color_bleeding_ ? reflectivity_at(ray, hit) * rho : Rgb(rho);
+        }
       }
-    }
-    for (int c = 0; c < 3; ++c) {
-      sum[c] += value[c];
-      sum2[c] += double(value[c]) * value[c];
+      for (int c = 0; c < 3; ++c) {
+        sum[c] += value[c];
+        sum2[c] += double(value[c]) * value[c];
+      }
     }
   }
   ObscuranceEstimate e;

@@ -6,13 +6,6 @@
 
 namespace obscura {
 
-Vec3 cosine_hemisphere(Vec2 u) {
-  const float phi = 2 * std::numbers::pi_v<float> * u.x;
-  const float sin_theta = std::sqrt(u.y);                      // theta = arcsin sqrt(xi2)
-  const float cos_theta = std::sqrt(std::max(0.0f, 1 - u.y));  // > 0 since u.y < 1
-  return {std::cos(phi) * sin_theta, std::sin(phi) * sin_theta, cos_theta};
-}
-
 float cosine_hemisphere_pdf(float cos_theta) { return cos_theta > 0 ? cos_theta * std::numbers::inv_pi_v<float> : 0; }
 
 Vec3 uniform_sphere(Vec2 u) {

@@ -131,3 +131,20 @@ TEST(Warp, CosineHemisphereMatchesEquation47) {
 
 }  // namespace
 }  // namespace obscura
+
+namespace obscura {
+namespace {
+// The polynomial sin/cos of the hemisphere mapping against libm over the whole unit interval.
+TEST(Warp, SincosTwoPiMatchesLibm) {
+  float worst = 0;
+  for (int i = 0; i < 1 << 20; ++i) {
+    const float t = std::min(i / float(1 << 20), 0x1.fffffep-1f);
+    float s, c;
+    sincos_2pi(t, &s, &c);
+    const double phi = 2 * 3.14159265358979323846 * double(t);
+    worst = std::max({worst, float(std::fabs(s - std::sin(phi))), float(std::fabs(c - std::cos(phi)))});
+  }
+  EXPECT_LT(worst, 4e-7f);
+}
+}  // namespace
+}  // namespace obscura
