@@ -112,7 +112,11 @@ int main(int argc, char** argv) {
   const Scene scene = load_scene(o.scene);
   EmbreeDevice device(o.threads);
   const RayScene rs(device, scene);
-  const float dmax = o.dmax > 0 ? o.dmax : default_dmax(rs.bounds());
+  // dmax as `obscura render` would use it: the option, else the scene file's, else the default.
+  ObscuranceSettings scene_settings;
+  if (scene.settings.contains("obscurance"))
+    read_settings(scene.settings["obscurance"], "/obscurance", scene.source, scene_settings);
+  const float dmax = o.dmax > 0 ? o.dmax : scene_settings.dmax ? *scene_settings.dmax : default_dmax(rs.bounds());
   const Camera camera = scene.camera ? *scene.camera : frame_bounds(scene.bounds());
   const PinholeCamera pinhole(camera, o.width, o.height);
   tbb::task_arena arena(o.threads > 0 ? int(o.threads) : tbb::task_arena::automatic);
