@@ -10,6 +10,10 @@ option(OBSCURA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 option(OBSCURA_BUILD_TESTS "Build the test suite" ON)
 option(OBSCURA_BUILD_BENCH "Build the benchmarks" ON)
 
+# Math functions never report through errno here; without this, GCC keeps a branch per sqrt and
+# cannot vectorise the direction loops. (Not -ffast-math: results are unchanged.)
+add_compile_options(-fno-math-errno)
+
 if(OBSCURA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

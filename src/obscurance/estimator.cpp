@@ -37,7 +37,7 @@ ObscuranceEstimate ObscuranceEstimator::estimate(Vec3 p, Vec3 ng, Vec3 ns, uint6
   Vec2 stack[kStack];
   std::vector<Vec2> heap(n > kStack ? n : 0);
   Vec2* u = n > kStack ? heap.data() : stack;
-  sampler_.get_2d_set(element, dimension, u);
+  sampler_.get_2d_unordered_set(element, dimension, u);  // W is a sum: the order of rays is free
   // Plain sums: values lie in [0, 1], so sum and sum of squares in double lose nothing.
   // (Embree's 8-wide packets were tried for the rays of one point and were 25% slower here.)
   double sum[3] = {0, 0, 0}, sum2[3] = {0, 0, 0};

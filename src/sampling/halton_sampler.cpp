@@ -29,6 +29,11 @@ void HaltonSampler::get_2d_set(uint64_t element, uint32_t dim, Vec2* out) const 
   for (uint32_t i = 0; i < count(); ++i) out[i] = {rotate_unit(base2_[perm[i]], r.x), rotate_unit(base3_[perm[i]], r.y)};
 }
 
+void HaltonSampler::get_2d_unordered_set(uint64_t element, uint32_t dim, Vec2* out) const {
+  const Vec2 r = rotation_for_key(slot(element, 0, dim, false).key);
+  for (uint32_t i = 0; i < count(); ++i) out[i] = {rotate_unit(base2_[i], r.x), rotate_unit(base3_[i], r.y)};
+}
+
 Vec2 HaltonSampler::rotation(uint64_t element, uint32_t dim) const {
   return rotation_for_key(slot(element, 0, dim, false).key);
 }

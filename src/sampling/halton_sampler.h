@@ -19,6 +19,7 @@ class HaltonSampler final : public Sampler {
   const char* name() const override { return "halton"; }
   Vec2 get_2d(uint64_t element, uint32_t index, uint32_t dim) const override;
   void get_2d_set(uint64_t element, uint32_t dim, Vec2* out) const override;
+  void get_2d_unordered_set(uint64_t element, uint32_t dim, Vec2* out) const override;
 
   // The rotation of get_2d for (element, dim), exposed for tests.
   Vec2 rotation(uint64_t element, uint32_t dim) const;

@@ -50,6 +50,10 @@ class Sampler {
   // (keys, offsets, the index permutation) that get_2d repeats for every index.
   virtual void get_2d_set(uint64_t element, uint32_t dim, Vec2* out) const;
 
+  // The same count() points as get_2d_set, in an order of the sampler's choosing: for estimators
+  // that only sum over the set (obscurances), which then skip the index permutation.
+  virtual void get_2d_unordered_set(uint64_t element, uint32_t dim, Vec2* out) const { get_2d_set(element, dim, out); }
+
  protected:
   // Throws InputError when count is 0.
   Sampler(uint32_t count, uint64_t seed);

@@ -274,3 +274,25 @@ TEST(SamplerSet, EqualsGet2dBitForBit) {
 }
 }  // namespace
 }  // namespace obscura
+
+namespace obscura {
+namespace {
+// The unordered set is the same multiset of points as the ordered one.
+TEST(SamplerSet, UnorderedHoldsTheSamePoints) {
+  for (const std::string& name : sampler_names())
+    for (uint32_t count : {1u, 5u, 16u, 100u}) {
+      const auto s = make_sampler(name, count, 99);
+      std::vector<Vec2> a(count), b(count);
+      s->get_2d_set(31, 3, a.data());
+      s->get_2d_unordered_set(31, 3, b.data());
+      auto less = [](Vec2 p, Vec2 q) { return p.x < q.x || (p.x == q.x && p.y < q.y); };
+      std::sort(a.begin(), a.end(), less);
+      std::sort(b.begin(), b.end(), less);
+      for (uint32_t i = 0; i < count; ++i) {
+        ASSERT_EQ(a[i].x, b[i].x) << name << " " << count;
+        ASSERT_EQ(a[i].y, b[i].y) << name << " " << count;
+      }
+    }
+}
+}  // namespace
+}  // namespace obscura
