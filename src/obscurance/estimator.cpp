@@ -46,26 +46,39 @@ ObscuranceEstimate ObscuranceEstimator::estimate(Vec3 p, Vec3 ng, Vec3 ns, uint6
   uint32_t traced = 0;
   constexpr uint32_t kBatch = 16;
   Vec3 dirs[kBatch];
+  float distance[kBatch], rho[kBatch];
+  Rgb reflectivity[kBatch];
+  // What a ray contributes: open (nothing within dmax), a hit (rho, times R(Q) with colour
+  // bleeding) or blocked (below the surface, or any hit for step rho): 0.
+  enum Outcome : uint8_t { kBlocked, kOpen, kHit };
+  Outcome outcome[kBatch];
   for (uint32_t first = 0; first < n; first += kBatch) {
     const uint32_t count = std::min(kBatch, n - first);
-    // Directions first, in a loop of plain arithmetic the compiler can vectorise...
+    // Directions first, in a loop of plain arithmetic the compiler vectorises; then the rays;
+    // then rho for the whole batch; then the sums.
     for (uint32_t k = 0; k < count; ++k) dirs[k] = frame.to_world(cosine_hemisphere(u[first + k]));
-    // ...then the rays. A direction below the geometric surface is blocked by the surface itself.
+    for (uint32_t k = 0; k < count; ++k) {
+      distance[k] = dmax_;
+      outcome[k] = kBlocked;
+      if (!(dot(dirs[k], ng) > 0)) continue;  // below the geometric surface: blocked by itself
+      const Ray ray{origin, dirs[k], dmax_};
+      ++traced;
+      Hit hit;
+      if (step) {
+        outcome[k] = scene_.occluded(ray) ? kBlocked : kOpen;
+      } else if (!scene_.intersect(ray, &hit)) {
+        outcome[k] = kOpen;
+      } else {
+        outcome[k] = kHit;
+        distance[k] = hit.t;
+        if (color_bleeding_) reflectivity[k] = reflectivity_at(ray, hit);
+      }
+    }
+    if (!step) falloff_.evaluate(distance, count, dmax_, rho);
     for (uint32_t k = 0; k < count; ++k) {
       Rgb value(0.0f);
-      if (dot(dirs[k], ng) > 0) {
-        const Ray ray{origin, dirs[k], dmax_};
-        ++traced;
-        Hit hit;
-        if (step) {
-          if (!scene_.occluded(ray)) value = open_value_;
-        } else if (!scene_.intersect(ray, &hit)) {
-          value = open_value_;
-        } else {
-          const float rho = falloff_(hit.t, dmax_);
-          value = color_bleeding_ ? reflectivity_at(ray, hit) * rho : Rgb(rho);
-        }
-      }
+      if (outcome[k] == kOpen) value = open_value_;
+      else if (outcome[k] == kHit) value = color_bleeding_ ? reflectivity[k] * rho[k] : Rgb(rho[k]);
       for (int c = 0; c < 3; ++c) {
         sum[c] += value[c];
         sum2[c] += double(value[c]) * value[c];

@@ -12,6 +12,9 @@ class SqrtFalloff final : public Falloff {
  public:
   const char* name() const override { return "sqrt"; }
   float operator()(float d, float dmax) const override { return std::sqrt(d / dmax); }
+  void evaluate(const float* d, uint32_t n, float dmax, float* rho) const override {
+    for (uint32_t i = 0; i < n; ++i) rho[i] = std::sqrt(d[i] / dmax);
+  }
 };
 
 // As printed in eq. 4.4: it reaches only 1 - 1/e at dmax and jumps to 1 beyond, which is why the
@@ -33,6 +36,9 @@ class LinearFalloff final : public Falloff {
  public:
   const char* name() const override { return "linear"; }
   float operator()(float d, float dmax) const override { return d / dmax; }
+  void evaluate(const float* d, uint32_t n, float dmax, float* rho) const override {
+    for (uint32_t i = 0; i < n; ++i) rho[i] = d[i] / dmax;
+  }
 };
 
 struct Entry {
