@@ -3,6 +3,7 @@
 
 #include "cli/commands.h"
 #include "cli/scene_setup.h"
+#include "core/json_values.h"
 #include "obscurance/ambient.h"
 #include "render/render_job.h"
 
@@ -14,9 +15,6 @@ struct InfoOptions {
   std::string scene;
   bool json = false;
 };
-
-nlohmann::json rgb_json(Rgb c) { return {c.r, c.g, c.b}; }
-nlohmann::json vec_json(Vec3 v) { return {v.x, v.y, v.z}; }
 
 int run_info(const InfoOptions& o) {
   const LoadedScene loaded = load_for_command(o.scene);
@@ -35,9 +33,9 @@ int run_info(const InfoOptions& o) {
   }
   for (size_t i = 0; i < scene.materials.size(); ++i) {
     const Material& m = scene.materials[i];
-    materials.push_back({{"name", m.name}, {"color", rgb_json(m.color)}, {"texture", bool(m.color_texture)},
+    materials.push_back({{"name", m.name}, {"color", to_json_array(m.color)}, {"texture", bool(m.color_texture)},
                          {"diffuse", m.diffuse}, {"specular", m.specular}, {"transparent", m.transparent},
-                         {"translucent", m.translucent}, {"ior", m.ior}, {"emission", rgb_json(m.emission)},
+                         {"translucent", m.translucent}, {"ior", m.ior}, {"emission", to_json_array(m.emission)},
                          {"triangles", use[i]}});
   }
   const AmbientTerm with_cb = compute_ambient(scene, true), without_cb = compute_ambient(scene, false);
@@ -45,15 +43,15 @@ int run_info(const InfoOptions& o) {
       {"scene", scene.source},
       {"objects", scene.objects.size()},
       {"triangles", scene.triangle_count()},
-      {"bounds", {{"min", vec_json(bounds.lo)}, {"max", vec_json(bounds.hi)}}},
+      {"bounds", {{"min", to_json_array(bounds.lo)}, {"max", to_json_array(bounds.hi)}}},
       {"materials", materials},
       {"lights",
        {{"area_triangles", emissive_triangles}, {"area", emissive_area}, {"point", scene.point_lights.size()},
         {"directional", scene.directional_lights.size()}}},
       {"total_area", with_cb.total_area},
-      {"Rave", rgb_json(with_cb.average_reflectivity)},
-      {"IA", {{"color_bleeding", rgb_json(with_cb.ambient_intensity)},
-              {"no_color_bleeding", rgb_json(without_cb.ambient_intensity)}}},
+      {"Rave", to_json_array(with_cb.average_reflectivity)},
+      {"IA", {{"color_bleeding", to_json_array(with_cb.ambient_intensity)},
+              {"no_color_bleeding", to_json_array(without_cb.ambient_intensity)}}},
       {"default_dmax", default_dmax(bounds)},
       {"warnings", scene.warnings.summary()}};
   if (o.json) {

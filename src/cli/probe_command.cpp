@@ -7,6 +7,7 @@
 #include "cli/estimator_options.h"
 #include "cli/scene_setup.h"
 #include "core/error.h"
+#include "core/json_values.h"
 #include "obscurance/estimator.h"
 #include "render/render_job.h"
 #include "sampling/sampler.h"
@@ -20,8 +21,6 @@ struct ProbeOptions {
   uint32_t rays = 1024;
   EstimatorOptions estimator;
 };
-
-nlohmann::json rgb_json(Rgb c) { return {c.r, c.g, c.b}; }
 
 int run_probe(const ProbeOptions& o) {
   LoadedScene loaded = load_for_command(o.scene);
@@ -41,12 +40,12 @@ int run_probe(const ProbeOptions& o) {
   const ObscuranceEstimator estimator(scene, *falloff, *sampler, dmax, loaded.obscurance.color_bleeding,
                                       ambient.average_reflectivity);
   const ObscuranceEstimate e = estimator.estimate(p, n, n, 0, Dim::Obscurance);
-  const nlohmann::json out = {{"W", rgb_json(e.w)},
-                              {"stderr", rgb_json(e.standard_error())},
+  const nlohmann::json out = {{"W", to_json_array(e.w)},
+                              {"stderr", to_json_array(e.standard_error())},
                               {"rays", e.rays},
                               {"traced", e.traced},
-                              {"Rave", rgb_json(ambient.average_reflectivity)},
-                              {"IA", rgb_json(ambient.ambient_intensity)},
+                              {"Rave", to_json_array(ambient.average_reflectivity)},
+                              {"IA", to_json_array(ambient.ambient_intensity)},
                               {"dmax", dmax},
                               {"rho", loaded.obscurance.rho},
                               {"color_bleeding", loaded.obscurance.color_bleeding},

@@ -10,6 +10,7 @@
 #include "cli/scene_setup.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/json_values.h"
 #include "image/image_io.h"
 #include "render/integrator.h"
 #include "render/render_job.h"
@@ -109,8 +110,8 @@ int run_render(const RenderOptions& o) {
         {"mrays_per_s", mrays},
         {"triangles", loaded.scene.triangle_count()},
         {"dmax", dmax},
-        {"Rave", {ambient.average_reflectivity.r, ambient.average_reflectivity.g, ambient.average_reflectivity.b}},
-        {"IA", {ambient.ambient_intensity.r, ambient.ambient_intensity.g, ambient.ambient_intensity.b}},
+        {"Rave", to_json_array(ambient.average_reflectivity)},
+        {"IA", to_json_array(ambient.ambient_intensity)},
         {"dropped_samples", result.dropped_samples},
         {"outputs", outputs},
         {"settings", {{"render", to_json(render)}, {"obscurance", to_json(obscurance)}}}};

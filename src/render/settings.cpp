@@ -5,6 +5,7 @@
 
 #include "core/error.h"
 #include "core/json_keys.h"
+#include "core/json_values.h"
 #include "obscurance/falloff.h"
 #include "render/integrator.h"
 #include "sampling/sampler.h"
@@ -32,8 +33,6 @@ Rgb get_rgb(const nlohmann::json& j, const std::string& key, const std::string& 
     throw InputError(file, "key " + path + "/" + key, "colour components must be finite and >= 0");
   return c;
 }
-
-nlohmann::json rgb_json(Rgb c) { return nlohmann::json::array({c.r, c.g, c.b}); }
 
 }  // namespace
 
@@ -68,8 +67,8 @@ void read_settings(const nlohmann::json& j, const std::string& path, const std::
 nlohmann::json to_json(const ObscuranceSettings& s) {
   nlohmann::json j = {{"rays", s.rays}, {"rho", s.rho}, {"color_bleeding", s.color_bleeding}};
   if (s.dmax) j["dmax"] = *s.dmax;
-  if (s.average_reflectivity) j["average_reflectivity"] = rgb_json(*s.average_reflectivity);
-  if (s.ambient_intensity) j["ambient_intensity"] = rgb_json(*s.ambient_intensity);
+  if (s.average_reflectivity) j["average_reflectivity"] = to_json_array(*s.average_reflectivity);
+  if (s.ambient_intensity) j["ambient_intensity"] = to_json_array(*s.ambient_intensity);
   return j;
 }
 
