@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "core/frame.h"
+#include "core/no_init.h"
 #include "sampling/warp.h"
 
 namespace obscura {
@@ -33,10 +34,11 @@ ObscuranceEstimate ObscuranceEstimator::estimate(Vec3 p, Vec3 ng, Vec3 ns, uint6
                                                  uint32_t dimension) const {
   const Frame frame(ns);
   const uint32_t n = sampler_.count();
-  constexpr uint32_t kStack = 32;  // small: Vec2's initialisers zero the whole array per call
-  Vec2 stack[kStack];
+  constexpr uint32_t kStack = 64;
+  NoInit<Vec2> stack[kStack];
+  static_assert(sizeof(NoInit<Vec2>) == sizeof(Vec2));
   std::vector<Vec2> heap(n > kStack ? n : 0);
-  Vec2* u = n > kStack ? heap.data() : stack;
+  Vec2* u = n > kStack ? heap.data() : &stack[0].value;
   sampler_.get_2d_unordered_set(element, dimension, u);  // W is a sum: the order of rays is free
   // Plain sums: values lie in [0, 1], so sum and sum of squares in double lose nothing.
   // (Embree's 8-wide packets were tried for the rays of one point and were 25% slower here.)
@@ -45,9 +47,9 @@ ObscuranceEstimate ObscuranceEstimator::estimate(Vec3 p, Vec3 ng, Vec3 ns, uint6
   const bool step = falloff_.is_step();
   uint32_t traced = 0;
   constexpr uint32_t kBatch = 16;
-  Vec3 dirs[kBatch];
+  NoInit<Vec3> dirs[kBatch];
+  NoInit<Rgb> reflectivity[kBatch];
   float distance[kBatch], rho[kBatch];
-  Rgb reflectivity[kBatch];
   // What a ray contributes: open (nothing within dmax), a hit (rho, times R(Q) with colour
   // bleeding) or blocked (below the surface, or any hit for step rho): 0.
   enum Outcome : uint8_t { kBlocked, kOpen, kHit };
@@ -56,12 +58,12 @@ ObscuranceEstimate ObscuranceEstimator::estimate(Vec3 p, Vec3 ng, Vec3 ns, uint6
     const uint32_t count = std::min(kBatch, n - first);
     // Directions first, in a loop of plain arithmetic the compiler vectorises; then the rays;
     // then rho for the whole batch; then the sums.
-    for (uint32_t k = 0; k < count; ++k) dirs[k] = frame.to_world(cosine_hemisphere(u[first + k]));
+    for (uint32_t k = 0; k < count; ++k) dirs[k].value = frame.to_world(cosine_hemisphere(u[first + k]));
     for (uint32_t k = 0; k < count; ++k) {
       distance[k] = dmax_;
       outcome[k] = kBlocked;
-      if (!(dot(dirs[k], ng) > 0)) continue;  // below the geometric surface: blocked by itself
-      const Ray ray{origin, dirs[k], dmax_};
+      if (!(dot(dirs[k].value, ng) > 0)) continue;  // below the geometric surface: blocked by itself
+      const Ray ray{origin, dirs[k].value, dmax_};
       ++traced;
       Hit hit;
       if (step) {
@@ -71,14 +73,14 @@ ObscuranceEstimate ObscuranceEstimator::estimate(Vec3 p, Vec3 ng, Vec3 ns, uint6
       } else {
         outcome[k] = kHit;
         distance[k] = hit.t;
-        if (color_bleeding_) reflectivity[k] = reflectivity_at(ray, hit);
+        if (color_bleeding_) reflectivity[k].value = reflectivity_at(ray, hit);
       }
     }
     if (!step) falloff_.evaluate(distance, count, dmax_, rho);
     for (uint32_t k = 0; k < count; ++k) {
       Rgb value(0.0f);
       if (outcome[k] == kOpen) value = open_value_;
-      else if (outcome[k] == kHit) value = color_bleeding_ ? reflectivity[k] * rho[k] : Rgb(rho[k]);
+      else if (outcome[k] == kHit) value = color_bleeding_ ? reflectivity[k].value * rho[k] : Rgb(rho[k]);
       for (int c = 0; c < 3; ++c) {
         sum[c] += value[c];
         sum2[c] += double(value[c]) * value[c];
