@@ -9,13 +9,13 @@
 
 namespace obscura {
 
-Sampler::Sampler(uint32_t count, uint64_t seed) : count_(count), seed_(seed) {
+Sampler::Sampler(uint32_t count, uint64_t seed) : count_(count), seed_(seed), seed_hash_(mix64(seed)) {
   if (count == 0) throw InputError("", "sampler", "sample count must be at least 1");
 }
 
 Sampler::Slot Sampler::slot(uint64_t element, uint32_t index, uint32_t dim, bool one_d) const {
   // The 1-D stream gets its own tag so get_1d(d) and get_2d(d) are independent.
-  const uint64_t key = hash_combine(hash_combine(mix64(seed_), element), (uint64_t{dim} << 1) | (one_d ? 1 : 0));
+  const uint64_t key = hash_combine(hash_combine(seed_hash_, element), (uint64_t{dim} << 1) | (one_d ? 1 : 0));
   return {key, index % count_, index / count_};
 }
 

@@ -73,6 +73,7 @@ class Sampler {
 
   uint32_t count_;
   uint64_t seed_;
+  uint64_t seed_hash_;  // mix64(seed_), the first link of every key, hashed once
 };
 
 // Creates a sampler by registry name; throws InputError for an unknown name or a zero count.
