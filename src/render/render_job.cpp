@@ -75,6 +75,8 @@ RenderResult render_image(const RayScene& scene, const Camera& camera, const Ren
     std::vector<Rgb> sum(aov_count), value(aov_count);
     for (uint32_t y = y0; y < y1; ++y) {
       for (uint32_t x = x0; x < x1; ++x) {
+        // Checked per pixel so Ctrl-C answers within one pixel's samples, even at huge spp.
+        if (progress && progress->cancel.load(std::memory_order_relaxed)) return;
         const uint64_t pixel = uint64_t(y) * render.width + x;
         std::fill(sum.begin(), sum.end(), Rgb(0.0f));
         uint32_t kept = 0;

@@ -178,6 +178,22 @@ TEST_F(Cli, BadObjIndicesAndNanVerticesNeverCrash) {
   EXPECT_FALSE(fs::exists(path("y.png")));
 }
 
+TEST_F(Cli, CtrlCStopsCleanlyAndWritesNothing) {
+  // A render far too long to finish, interrupted after a second with SIGINT.
+  const std::string command = "timeout -s INT --preserve-status 1 " + std::string(OBSCURA_BINARY) +
+                              " render builtin:cornell-box --spp 100000 -o " + path("x.png") + " -o " +
+                              path("x.exr") + " --stats-json " + path("s.json") + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf;
+  while (size_t n = fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
+  const int status = pclose(pipe);
+  ASSERT_TRUE(WIFEXITED(status)) << out;
+  EXPECT_EQ(WEXITSTATUS(status), 130) << out;
+  EXPECT_NE(out.find("interrupted"), std::string::npos) << out;
+  EXPECT_TRUE(no_files_but({})) << "an interrupted render must leave no output, not even a temporary";
+}
+
 TEST_F(Cli, EmptySceneIsAnError) {
   write("empty.json", R"({"version": 1})");
   const Result r = run("render " + path("empty.json") + " -o " + path("x.png"));
