@@ -41,7 +41,8 @@ ObscuranceEstimate ObscuranceEstimator::estimate(Vec3 p, Vec3 ng, Vec3 ns, uint6
   Vec2* u = n > kStack ? heap.data() : &stack[0].value;
   sampler_.get_2d_unordered_set(element, dimension, u);  // W is a sum: the order of rays is free
   // Plain sums: values lie in [0, 1], so sum and sum of squares in double lose nothing.
-  // (Embree's 8-wide packets were tried for the rays of one point and were 25% slower here.)
+  // (Tried for the rays of one point: Embree's 8-wide packets, 25% slower; rtcIntersect1M
+  // streams, 45% slower. Single rays it is.)
   double sum[3] = {0, 0, 0}, sum2[3] = {0, 0, 0};
   const Vec3 origin = offset_origin(p, ng);  // every traced direction is on the side of ng
   const bool step = falloff_.is_step();
