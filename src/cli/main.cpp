@@ -21,7 +21,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // CLI11 prints the message (and --help / --version, which exit 0); every usage error is 2.
+    return app.exit(e) == 0 ? 0 : 2;
   }
   try {
     for (CLI::App* sub : app.get_subcommands()) return commands.at(sub->get_name())();

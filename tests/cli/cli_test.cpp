@@ -159,7 +159,10 @@ TEST_F(Cli, UnknownOutputFormatIsRejectedBeforeRendering) {
 }
 
 TEST_F(Cli, BadOptionValuesAreRejected) {
-  EXPECT_NE(run("render builtin:cornell-box --rho cubic").exit_code, 0);
+  EXPECT_EQ(run("render builtin:cornell-box --rho cubic").exit_code, 2);
+  EXPECT_EQ(run("render").exit_code, 2);
+  EXPECT_EQ(run("render builtin:cornell-box --no-such-option").exit_code, 2);
+  EXPECT_EQ(run("--help").exit_code, 0);
   EXPECT_NE(run("render builtin:cornell-box --spp 0 -o " + path("x.png")).exit_code, 0);
   EXPECT_NE(run("render builtin:nothing-like-this").exit_code, 0);
   EXPECT_NE(run("probe builtin:cornell-box --point 1,2 --normal 0,1,0").exit_code, 0);
