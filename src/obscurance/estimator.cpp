@@ -26,7 +26,7 @@ ObscuranceEstimator::ObscuranceEstimator(const RayScene& scene, const Falloff& f
 
 Rgb ObscuranceEstimator::reflectivity_at(const Ray& ray, const Hit& hit) const {
   const Material& m = scene_.material(scene_.scene().objects[hit.object].material);
-  if (!m.color_texture) return m.color * m.diffuse;
+  if (!m.color_texture) return m.color * m.diffuse;  // no need for the hit's uv
   return m.diffuse_reflectivity(scene_.surface(ray, hit).uv);
 }
 

@@ -40,7 +40,7 @@ void ObscuranceIntegrator::trace(const Ray& camera_ray, uint64_t pixel, uint32_t
     // Diffuse reflection and diffuse transmission share the same recipe on opposite sides.
     // One-sided materials are black from behind.
     if (!m.two_sided && !sp.front_face) break;
-    const Rgb tint = m.color_texture ? m.color * m.color_texture->lookup(sp.uv) : m.color;
+    const Rgb tint = m.tint(sp.uv);
     const Rgb lobes[2] = {tint * m.diffuse, tint * m.transmission_color * m.translucent};
     for (int side = 0; side < 2; ++side) {
       const Rgb r = lobes[side];

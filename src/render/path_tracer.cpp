@@ -46,7 +46,7 @@ void PathTracer::trace(const Ray& camera_ray, uint64_t pixel, uint32_t sample, R
     // Choose one lobe with probability equal to its fraction; the fraction then cancels.
     const float u_lobe = sampler_->get_1d(pixel, sample, dim + Dim::LobeChoice);
     const Vec3 wo = -ray.direction;
-    const Rgb tint = m.color_texture ? m.color * m.color_texture->lookup(sp.uv) : m.color;
+    const Rgb tint = m.tint(sp.uv);
     Vec3 dir;
     Rgb albedo;
     if (u_lobe < m.diffuse + m.translucent) {

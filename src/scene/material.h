@@ -26,11 +26,10 @@ struct Material {
   Rgb emission{0.0f};  // emitted radiance, front side only
   bool two_sided = true;  // false: back faces are black to the renderer (emission is always front only)
 
+  // The surface colour at a texture coordinate: `color` times the texture, before lobe fractions.
+  Rgb tint(Vec2 uv) const { return color_texture ? color * color_texture->lookup(uv) : color; }
   // Diffuse reflectivity at a texture coordinate, including the lobe fraction: R(P) of eq. 3.2.
-  Rgb diffuse_reflectivity(Vec2 uv) const {
-    const Rgb c = color_texture ? color * color_texture->lookup(uv) : color;
-    return c * diffuse;
-  }
+  Rgb diffuse_reflectivity(Vec2 uv) const { return tint(uv) * diffuse; }
   // Area-averaged diffuse reflectivity, for Rave (eq. 3.4).
   Rgb average_diffuse_reflectivity() const {
     return (color_texture ? color * color_texture->average() : color) * diffuse;
