@@ -74,12 +74,7 @@ Scene cornell_box() {
   add_object(scene, "tall_block", std::move(tall_block), white);
   add_object(scene, "light", std::move(lamp), light);
 
-  Camera camera;
-  camera.position = {0.278f, 0.273f, -0.800f};
-  camera.look_at = {0.278f, 0.273f, 0.0f};
-  camera.up = {0, 1, 0};
-  camera.fov_degrees = 39.3f;
-  scene.camera = camera;
+  scene.camera = Camera{{0.278f, 0.273f, -0.800f}, {0.278f, 0.273f, 0.0f}, {0, 1, 0}, 39.3f};
   return scene;
 }
 
@@ -89,12 +84,7 @@ Scene furnace() {
   m.emission = Rgb(1.0f);
   const uint32_t material = scene.add_material(m);
   add_object(scene, "enclosure", make_sphere({0, 0, 0}, 1.0f, 64, 32, /*inward=*/true), material);
-  Camera camera;
-  camera.position = {0, 0, 0};
-  camera.look_at = {0, 0, 1};
-  camera.up = {0, 1, 0};
-  camera.fov_degrees = 60.0f;
-  scene.camera = camera;
+  scene.camera = Camera{{0, 0, 0}, {0, 0, 1}, {0, 1, 0}, 60.0f};
   return scene;
 }
 
@@ -103,12 +93,7 @@ Scene open_plane() {
   const uint32_t white = scene.add_material(diffuse_material("white", Rgb(0.5f)));
   add_object(scene, "plane", make_quad({-10, 0, -10}, {0, 0, 20}, {20, 0, 0}), white);
   scene.directional_lights.push_back({{0, -1, 0}, Rgb(1.0f)});
-  Camera camera;
-  camera.position = {0, 4, -8};
-  camera.look_at = {0, 0, 0};
-  camera.up = {0, 1, 0};
-  camera.fov_degrees = 40.0f;
-  scene.camera = camera;
+  scene.camera = Camera{{0, 4, -8}, {0, 0, 0}, {0, 1, 0}, 40.0f};
   return scene;
 }
 

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/mesh_checks.h"
+
 #include <cmath>
 #include <map>
 #include <tuple>
@@ -32,22 +34,7 @@ void expect_normals_agree_with_winding(const TriangleMesh& m, float min_cos) {
 
 // Each directed edge appears once and its reverse once: closed and consistently wound. Vertices
 // are matched by position, since seams and poles duplicate vertices for their uvs.
-bool is_watertight(const TriangleMesh& m) {
-  using Key = std::tuple<float, float, float, float, float, float>;
-  std::map<Key, int> edges;
-  for (size_t t = 0; t < m.triangle_count(); ++t) {
-    for (int k = 0; k < 3; ++k) {
-      const Vec3 a = m.positions[m.indices[3 * t + k]], b = m.positions[m.indices[3 * t + (k + 1) % 3]];
-      ++edges[{a.x, a.y, a.z, b.x, b.y, b.z}];
-    }
-  }
-  for (const auto& [e, count] : edges) {
-    const auto& [ax, ay, az, bx, by, bz] = e;
-    const auto reverse = edges.find({bx, by, bz, ax, ay, az});
-    if (count != 1 || reverse == edges.end() || reverse->second != 1) return false;
-  }
-  return true;
-}
+using obscura::testing::is_watertight;
 
 TEST(Quad, AreaNormalAndUvs) {
   const TriangleMesh q = make_quad({1, 2, 3}, {2, 0, 0}, {0, 0, -3});

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/mesh_checks.h"
+
 #include <map>
 #include <tuple>
 
@@ -105,22 +107,7 @@ TEST(CornellBox, MaterialsLightAndCamera) {
   EXPECT_FLOAT_EQ(s.camera->fov_degrees, 39.3f);
 }
 
-// Each directed edge once and its reverse once, vertices matched by position.
-bool is_watertight(const TriangleMesh& m) {
-  using Key = std::tuple<float, float, float, float, float, float>;
-  std::map<Key, int> edges;
-  for (size_t t = 0; t < m.triangle_count(); ++t)
-    for (int k = 0; k < 3; ++k) {
-      const Vec3 a = corner(m, t, k), b = corner(m, t, (k + 1) % 3);
-      ++edges[{a.x, a.y, a.z, b.x, b.y, b.z}];
-    }
-  for (const auto& [e, count] : edges) {
-    const auto& [ax, ay, az, bx, by, bz] = e;
-    const auto reverse = edges.find({bx, by, bz, ax, ay, az});
-    if (count != 1 || reverse == edges.end() || reverse->second != 1) return false;
-  }
-  return true;
-}
+using obscura::testing::is_watertight;
 
 TEST(Furnace, ClosedUniformEnclosureFacingInwards) {
   const Scene s = *make_builtin_scene("furnace");
