@@ -31,12 +31,15 @@ void TriangleMesh::apply(const Transform& t) {
 void TriangleMesh::append(const TriangleMesh& other) {
   const bool keep_normals = (positions.empty() || !normals.empty()) && !other.normals.empty();
   const bool keep_uvs = (positions.empty() || !uvs.empty()) && !other.uvs.empty();
+  const bool keep_lightmap_uvs = (positions.empty() || !lightmap_uvs.empty()) && !other.lightmap_uvs.empty();
   const uint32_t base = static_cast<uint32_t>(positions.size());
   positions.insert(positions.end(), other.positions.begin(), other.positions.end());
   if (keep_normals) normals.insert(normals.end(), other.normals.begin(), other.normals.end());
   else normals.clear();
   if (keep_uvs) uvs.insert(uvs.end(), other.uvs.begin(), other.uvs.end());
   else uvs.clear();
+  if (keep_lightmap_uvs) lightmap_uvs.insert(lightmap_uvs.end(), other.lightmap_uvs.begin(), other.lightmap_uvs.end());
+  else lightmap_uvs.clear();
   for (uint32_t i : other.indices) indices.push_back(base + i);
 }
 
@@ -44,6 +47,7 @@ size_t clean_mesh(TriangleMesh& mesh, const std::string& source, Warnings& warni
   const size_t n = mesh.positions.size();
   if (!mesh.normals.empty() && mesh.normals.size() != n) mesh.normals.clear();
   if (!mesh.uvs.empty() && mesh.uvs.size() != n) mesh.uvs.clear();
+  if (!mesh.lightmap_uvs.empty() && mesh.lightmap_uvs.size() != n) mesh.lightmap_uvs.clear();
   for (Vec3& nn : mesh.normals) {
     if (!is_finite(nn) || dot(nn, nn) == 0) {
       warnings.add("meshes with invalid normals (recomputed flat)", source);
@@ -56,6 +60,13 @@ size_t clean_mesh(TriangleMesh& mesh, const std::string& source, Warnings& warni
     if (!std::isfinite(uv.x) || !std::isfinite(uv.y)) {
       warnings.add("meshes with non-finite texture coordinates (dropped)", source);
       mesh.uvs.clear();
+      break;
+    }
+  }
+  for (Vec2 uv : mesh.lightmap_uvs) {
+    if (!std::isfinite(uv.x) || !std::isfinite(uv.y)) {
+      warnings.add("meshes with non-finite lightmap coordinates (dropped)", source);
+      mesh.lightmap_uvs.clear();
       break;
     }
   }

@@ -16,6 +16,7 @@ struct TriangleMesh {
   std::vector<Vec3> positions;
   std::vector<Vec3> normals;  // per vertex shading normals; empty = flat (geometric) shading
   std::vector<Vec2> uvs;      // per vertex texture coordinates; empty = none
+  std::vector<Vec2> lightmap_uvs;  // per vertex second UV set (glTF TEXCOORD_1), for baking; empty = none
   std::vector<uint32_t> indices;  // three per triangle, counter-clockwise seen from the front
 
   size_t triangle_count() const { return indices.size() / 3; }

@@ -241,6 +241,11 @@ TriangleMesh convert_mesh(const aiMesh& m, size_t& skipped) {
     out.uvs.resize(m.mNumVertices);
     for (unsigned i = 0; i < m.mNumVertices; ++i) out.uvs[i] = {m.mTextureCoords[0][i].x, m.mTextureCoords[0][i].y};
   }
+  if (m.HasTextureCoords(1)) {  // a second set is a lightmap layout by convention (glTF TEXCOORD_1)
+    out.lightmap_uvs.resize(m.mNumVertices);
+    for (unsigned i = 0; i < m.mNumVertices; ++i)
+      out.lightmap_uvs[i] = {m.mTextureCoords[1][i].x, m.mTextureCoords[1][i].y};
+  }
   out.indices.reserve(size_t(m.mNumFaces) * 3);
   for (unsigned f = 0; f < m.mNumFaces; ++f) {
     const aiFace& face = m.mFaces[f];
