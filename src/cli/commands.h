@@ -10,6 +10,7 @@ namespace obscura::cli {
 using Command = std::function<int()>;
 
 Command add_render_command(CLI::App& app);
+Command add_bake_command(CLI::App& app);
 Command add_probe_command(CLI::App& app);
 Command add_diff_command(CLI::App& app);
 Command add_info_command(CLI::App& app);

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "obscura 0.1.0");
   std::map<std::string, cli::Command> commands = {
       {"render", cli::add_render_command(app)},
+      {"bake", cli::add_bake_command(app)},
       {"probe", cli::add_probe_command(app)},
       {"diff", cli::add_diff_command(app)},
       {"info", cli::add_info_command(app)},

@@ -6,6 +6,7 @@
 #include "accel/ray_scene.h"
 #include "cli/commands.h"
 #include "cli/estimator_options.h"
+#include "cli/format.h"
 #include "cli/progress_bar.h"
 #include "cli/scene_setup.h"
 #include "core/atomic_file.h"
@@ -33,14 +34,6 @@ struct RenderOptions {
   bool progress = false;
   EstimatorOptions estimator;
 };
-
-std::string format_count(uint64_t n) {
-  char buf[32];
-  if (n >= 1000000) std::snprintf(buf, sizeof buf, "%.2fM", n / 1e6);
-  else if (n >= 1000) std::snprintf(buf, sizeof buf, "%.1fk", n / 1e3);
-  else std::snprintf(buf, sizeof buf, "%llu", static_cast<unsigned long long>(n));
-  return buf;
-}
 
 int run_render(const RenderOptions& o) {
   LoadedScene loaded = load_for_command(o.scene);

@@ -3,12 +3,30 @@
 // Every reader reports a bad or truncated file as InputError naming the file; none may crash.
 #pragma once
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "image/image.h"
 #include "image/tone_map.h"
 
 namespace obscura {
+
+// How a PNG's samples encode the layer's linear values.
+enum class PngEncoding {
+  Srgb8,     // 8-bit, sRGB transfer (display images, colour textures)
+  Linear8,   // 8-bit, values as they are (data such as glTF occlusion maps)
+  Linear16,  // 16-bit, values as they are, tagged gamma 1.0 (lightmaps without banding)
+};
+
+// The PNG file's bytes: for embedding (glTF buffers). Throws InputError (naming `what`) as
+// write_png does.
+std::vector<uint8_t> encode_png(const Image& image, const std::string& layer, PngEncoding encoding,
+                                const std::string& what, const ToneMap& tone = {});
+
+// Writes encode_png's bytes through a temporary file and a rename.
+void write_png(const std::string& path, const Image& image, const std::string& layer, PngEncoding encoding,
+               const ToneMap& tone = {});
 
 // 8-bit RGB sRGB PNG of the named layer, after exposure. Throws InputError if the layer is missing,
 // the image is empty, or the file cannot be written.

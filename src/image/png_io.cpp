@@ -125,6 +125,60 @@ Image read_png(const std::string& path) {
   return image;
 }
 
+std::vector<uint8_t> encode_png(const Image& image, const std::string& layer_name, PngEncoding encoding,
+                                const std::string& what, const ToneMap& tone) {
+  const ImageLayer* layer = image.find(layer_name);
+  if (!layer) throw InputError(what, "", "image has no layer '" + layer_name + "'");
+  if (image.width <= 0 || image.height <= 0) throw InputError(what, "", "cannot write an empty image");
+  if (layer->pixels.size() != image.pixel_count())
+    throw InputError(what, "", "layer '" + layer_name + "' has the wrong size");
+  const float scale = tone.scale();
+  const size_t samples = image.pixel_count() * 3;
+  std::vector<uint8_t> bytes8;
+  std::vector<uint16_t> bytes16;
+  const auto clamp01 = [](float v) { return v > 0 ? (v < 1 ? v : 1.0f) : 0.0f; };  // NaN -> 0
+  if (encoding == PngEncoding::Linear16) bytes16.resize(samples);
+  else bytes8.resize(samples);
+  for (size_t i = 0; i < layer->pixels.size(); ++i) {
+    for (int c = 0; c < 3; ++c) {
+      const float v = layer->pixels[i][c] * scale;
+      const size_t k = i * 3 + size_t(c);
+      if (encoding == PngEncoding::Srgb8) bytes8[k] = to_srgb8(v);
+      else if (encoding == PngEncoding::Linear8) bytes8[k] = static_cast<uint8_t>(clamp01(v) * 255.0f + 0.5f);
+      else bytes16[k] = static_cast<uint16_t>(clamp01(v) * 65535.0f + 0.5f);
+    }
+  }
+  // The simplified API does its own error recovery and never prints. It tags 8-bit files sRGB
+  // and 16-bit ("linear") files gamma 1.0.
+  png_image png;
+  std::memset(&png, 0, sizeof(png));
+  png.version = PNG_IMAGE_VERSION;
+  png.width = static_cast<png_uint_32>(image.width);
+  png.height = static_cast<png_uint_32>(image.height);
+  png.format = encoding == PngEncoding::Linear16 ? PNG_FORMAT_LINEAR_RGB : PNG_FORMAT_RGB;
+  const void* buffer = encoding == PngEncoding::Linear16 ? static_cast<const void*>(bytes16.data()) : bytes8.data();
+  png_alloc_size_t size = 0;
+  if (!png_image_write_to_memory(&png, nullptr, &size, 0, buffer, 0, nullptr)) {
+    const std::string message = png.message;
+    png_image_free(&png);
+    throw InputError(what, "", "cannot encode PNG: " + message);
+  }
+  std::vector<uint8_t> out(size);
+  if (!png_image_write_to_memory(&png, out.data(), &size, 0, buffer, 0, nullptr)) {
+    const std::string message = png.message;
+    png_image_free(&png);
+    throw InputError(what, "", "cannot encode PNG: " + message);
+  }
+  out.resize(size);
+  return out;
+}
+
+void write_png(const std::string& path, const Image& image, const std::string& layer, PngEncoding encoding,
+               const ToneMap& tone) {
+  const std::vector<uint8_t> bytes = encode_png(image, layer, encoding, path, tone);
+  write_file_atomically(path, std::string(bytes.begin(), bytes.end()));
+}
+
 void write_png(const std::string& path, const Image& image, const std::string& layer_name, const ToneMap& tone) {
   const ImageLayer* layer = image.find(layer_name);
   if (!layer) throw InputError(path, "", "image has no layer '" + layer_name + "'");

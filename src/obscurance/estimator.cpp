@@ -30,6 +30,16 @@ Rgb ObscuranceEstimator::reflectivity_at(const Ray& ray, const Hit& hit) const {
   return m.diffuse_reflectivity(scene_.surface(ray, hit).uv);
 }
 
+Rgb ObscuranceEstimator::ray_value(Vec3 p, Vec3 ng, Vec3 dir) const {
+  if (!(dot(dir, ng) > 0)) return Rgb(0.0f);
+  const Ray ray{offset_origin(p, ng), dir, dmax_};
+  if (falloff_.is_step()) return scene_.occluded(ray) ? Rgb(0.0f) : open_value_;
+  Hit hit;
+  if (!scene_.intersect(ray, &hit)) return open_value_;
+  const float rho = falloff_(hit.t, dmax_);
+  return color_bleeding_ ? reflectivity_at(ray, hit) * rho : Rgb(rho);
+}
+
 ObscuranceEstimate ObscuranceEstimator::estimate(Vec3 p, Vec3 ng, Vec3 ns, uint64_t element,
                                                  uint32_t dimension) const {
   const Frame frame(ns);

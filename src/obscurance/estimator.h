@@ -31,6 +31,11 @@ class ObscuranceEstimator {
   // obscurance hemisphere faces). `element` seeds the sampler (pixel sample, texel, vertex).
   ObscuranceEstimate estimate(Vec3 p, Vec3 ng, Vec3 ns, uint64_t element, uint32_t dimension) const;
 
+  // What one ray leaving `p` in direction `dir` contributes to the mean estimate() takes: the
+  // open value, rho(d) (times R(Q) with colour bleeding), or 0 when `dir` is below `ng` or, for
+  // step rho, anything is hit. For estimators whose ray origins vary (patches: eq. 3.6 over an area).
+  Rgb ray_value(Vec3 p, Vec3 ng, Vec3 dir) const;
+
   float dmax() const { return dmax_; }
   bool color_bleeding() const { return color_bleeding_; }
   uint32_t rays_per_estimate() const { return sampler_.count(); }

@@ -12,30 +12,14 @@
 #include "obscurance/estimator.h"
 #include "sampling/sampler.h"
 #include "support/analytic_scenes.h"
+#include "support/closed_forms.h"
 
 namespace obscura {
 namespace {
 
 constexpr double kSigmas = 4.5;
 
-// Under a parallel plane at height h, a cosine-distributed ray at cos(theta) = mu meets the plane
-// at d = h / mu. With u = mu^2 uniform on [0,1] and a = h / dmax, the ray reaches dmax unhit when
-// u < a^2, so W = a^2 * open + R * integral_{a^2}^1 rho(a dmax / sqrt(u)) du.
-double plane_hit_integral(const std::string& rho, double a) {
-  if (rho == "step") return 0.0;
-  if (rho == "sqrt") return 4.0 / 3.0 * (std::sqrt(a) - a * a);
-  if (rho == "linear") return 2.0 * a * (1.0 - a);
-  // exp: no elementary antiderivative; Simpson's rule on a smooth integrand is exact to 1e-10.
-  const int n = 20000;
-  const double lo = a * a, step = (1.0 - lo) / n;
-  double sum = 0;
-  for (int i = 0; i <= n; ++i) {
-    const double u = lo + i * step;
-    const double f = 1.0 - std::exp(-a / std::sqrt(u));
-    sum += f * (i == 0 || i == n ? 1 : (i % 2 ? 4 : 2));
-  }
-  return sum * step / 3.0;
-}
+using testing::plane_hit_integral;
 
 struct Case {
   std::string sampler, rho;
@@ -81,12 +65,9 @@ INSTANTIATE_TEST_SUITE_P(AllSamplersAndFalloffs, PlaneClosedForm, ::testing::Val
                            return info.param.sampler + "_" + info.param.rho + (info.param.color_bleeding ? "_cb" : "");
                          });
 
-// Inside a sphere of radius R, a ray at cos(theta) = mu from the normal travels the chord
-// d = 2 R mu. With b = dmax / (2R) <= 1 and u = mu^2 uniform: sqrt rho gives
-// W = R_s * (4/5) b^2 + (1 - b^2) * open; step gives W = (1 - b^2) * open.
+// testing::sphere_obscurance gives the closed form.
 TEST(SphereClosedForm, SqrtAndStep) {
   const float radius = 1.0f, dmax = 1.2f;
-  const double b = dmax / (2.0 * radius);
   const Rgb sphere_r(0.6f, 0.3f, 0.9f), rave(0.5f);
   const Scene scene = testing::sphere_inside(radius, sphere_r);
   EmbreeDevice device;
@@ -110,8 +91,7 @@ TEST(SphereClosedForm, SqrtAndStep) {
       const ObscuranceEstimate e = est.estimate(p, n, n, 5, Dim::Obscurance);
       for (int ch = 0; ch < 3; ++ch) {
         const double open = cb ? rave[ch] : 1.0, r = cb ? sphere_r[ch] : 1.0;
-        const double hit_part = std::string(rho) == "sqrt" ? 0.8 * b * b : 0.0;
-        const double exact = r * hit_part + (1 - b * b) * open;
+        const double exact = testing::sphere_obscurance(rho, radius, dmax, r, open);
         EXPECT_NEAR(e.w[ch], exact, kSigmas * e.standard_error()[ch] + tessellation) << rho << " cb=" << cb;
       }
     }

@@ -1,0 +1,57 @@
+// Writing a bake's result for games and for analysis: meshes with the obscurance per vertex
+// (glTF .glb COLOR_0, PLY colours), lightmaps (EXR float, PNG 8/16-bit, and inside the .glb as
+// the material's occlusionTexture), and CSV rows for vertex and patch targets. Every writer goes
+// through a temporary file and a rename.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "bake/bake_elements.h"
+#include "bake/baker.h"
+#include "image/image.h"
+#include "image/image_io.h"
+#include "scene/scene.h"
+
+namespace obscura {
+
+// One exported mesh: the scene object's triangles with per-vertex values, vertices split where
+// the exported attributes differ (patches, lightmap seams).
+struct BakedMesh {
+  std::string name;
+  uint32_t material = 0;
+  std::vector<Vec3> positions, normals;
+  std::vector<Rgb> obscurance;      // vertex and patch targets
+  std::vector<float> ao;            // vertex and patch targets with AO
+  std::vector<Vec2> uvs;            // the object's texture coordinates, when it has them
+  std::vector<Vec2> lightmap_uvs;   // atlas target
+  std::vector<uint32_t> indices;
+};
+
+std::vector<BakedMesh> baked_meshes(const Scene& scene, const BakeElements& elements, const BakeValues& values);
+
+// The lightmap of an atlas bake: layers "obscurance", "ao" (when baked) and "valid" (1 where a
+// texel was baked and valid, 0.5 where it was filled from neighbours or padded, 0 empty). Invalid
+// texels are filled and charts dilated by `padding` texels.
+Image lightmap_image(const BakeElements& elements, const BakeValues& values, int padding);
+
+// The grey value for occlusion maps: the AO when baked, W without colour bleeding, or W's
+// luminance over Rave's (W with colour bleeding tends to Rave in the open), clamped to [0, 1].
+float occlusion_value(Rgb w, const float* ao, bool color_bleeding, Rgb average_reflectivity);
+
+// x,y,z,nx,ny,nz,r,g,b,ao per element (ao empty when not baked), full float precision.
+void write_bake_csv(const std::string& path, const BakeElements& elements, const BakeValues& values);
+// Binary little-endian PLY: float x y z nx ny nz, uchar red green blue (sRGB of W), float
+// obscurance_r/g/b (linear W) and ao.
+void write_bake_ply(const std::string& path, const std::vector<BakedMesh>& meshes);
+
+struct GlbLightmap {
+  std::vector<uint8_t> obscurance_png;  // RGB lightmap (sRGB 8-bit)
+  std::vector<uint8_t> occlusion_png;   // grey occlusion (linear 8-bit)
+};
+// glTF 2.0 binary: one mesh per object, COLOR_0 = W (vertex/patch) or TEXCOORD_1 + the lightmap
+// as the material's occlusionTexture (R channel) with the RGB lightmap kept beside it.
+void write_bake_glb(const std::string& path, const Scene& scene, const std::vector<BakedMesh>& meshes,
+                    const GlbLightmap* lightmap);
+
+}  // namespace obscura

@@ -1,0 +1,51 @@
+#include "bake/bake_settings.h"
+
+#include <cmath>
+
+#include "core/error.h"
+
+namespace obscura {
+
+BakeTarget parse_bake_target(const std::string& name, const std::string& option) {
+  if (name == "vertex") return BakeTarget::Vertex;
+  if (name == "patch") return BakeTarget::Patch;
+  if (name == "atlas") return BakeTarget::Atlas;
+  throw InputError("", option, "unknown bake target '" + name + "' (use vertex, patch or atlas)");
+}
+
+const char* bake_target_name(BakeTarget target) {
+  switch (target) {
+    case BakeTarget::Vertex: return "vertex";
+    case BakeTarget::Patch: return "patch";
+    case BakeTarget::Atlas: return "atlas";
+  }
+  return "?";
+}
+
+nlohmann::json to_json(const BakeSettings& s) {
+  nlohmann::json j = {{"target", bake_target_name(s.target)}, {"rays", s.rays}, {"ao", s.ao}};
+  if (s.target == BakeTarget::Patch) j["patch_size"] = s.patch_size;
+  if (s.target == BakeTarget::Atlas) {
+    j["texels_per_unit"] = s.atlas.texels_per_unit;
+    j["resolution"] = s.atlas.resolution;
+    j["padding"] = s.atlas.padding;
+    j["uv_set"] = s.atlas.uv_set;
+    j["invalid_probe_rays"] = s.invalid_probe_rays;
+  }
+  return j;
+}
+
+void validate(const BakeSettings& s) {
+  if (s.rays == 0) throw InputError("", "--rays", "must be at least 1");
+  if (s.rays > (1u << 20)) throw InputError("", "--rays", "at most 1048576 rays per element");
+  if (!(s.patch_size >= 0) || !std::isfinite(s.patch_size)) throw InputError("", "--patch-size", "must be a positive length");
+  if (s.atlas.padding < 0 || s.atlas.padding > 64) throw InputError("", "--padding", "must be between 0 and 64 texels");
+  if (!(s.atlas.texels_per_unit >= 0) || !std::isfinite(s.atlas.texels_per_unit))
+    throw InputError("", "--texels-per-unit", "must be a positive number");
+  if (s.atlas.resolution < 0 || s.atlas.resolution > 16384)
+    throw InputError("", "--resolution", "must be between 1 and 16384");
+  if (s.atlas.uv_set != "auto" && s.atlas.uv_set != "0" && s.atlas.uv_set != "1")
+    throw InputError("", "--uv-set", "use auto, 0 or 1");
+}
+
+}  // namespace obscura

@@ -1,0 +1,33 @@
+// What a bake computes and where it keeps it: the target (vertices, patches or lightmap texels),
+// the ray budget, and the atlas layout. Plain data, readable back from the summary JSON.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <string>
+
+#include "bake/lightmap_atlas.h"
+
+namespace obscura {
+
+enum class BakeTarget { Vertex, Patch, Atlas };
+
+// "vertex" | "patch" | "atlas"; throws InputError naming `option` otherwise.
+BakeTarget parse_bake_target(const std::string& name, const std::string& option);
+const char* bake_target_name(BakeTarget target);
+
+struct BakeSettings {
+  BakeTarget target = BakeTarget::Vertex;
+  uint32_t rays = 64;        // obscurance rays per element (patches: the mean, distributed by area)
+  float patch_size = 0;      // largest patch edge in world units; 0: 1/32 of the scene's largest extent
+  bool ao = false;           // also a single-channel ambient occlusion (step rho, no colour, dmax)
+  AtlasOptions atlas;        // atlas target only
+  uint32_t invalid_probe_rays = 16;  // atlas: rays per texel that decide whether it starts inside geometry
+};
+
+nlohmann::json to_json(const BakeSettings& s);
+// Throws InputError naming the option for out-of-range values.
+void validate(const BakeSettings& s);
+
+}  // namespace obscura

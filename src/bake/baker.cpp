@@ -1,0 +1,145 @@
+#include "bake/baker.h"
+
+#include <cmath>
+
+#include "core/frame.h"
+#include "render/render_job.h"
+#include "sampling/warp.h"
+
+namespace obscura {
+
+void BakeValues::resize(size_t n, bool with_ao) {
+  obscurance.assign(n, Rgb(0.0f));
+  std_error.assign(n, Rgb(0.0f));
+  ao.assign(with_ao ? n : 0, 0.0f);
+  rays.assign(n, 0);
+  valid.assign(n, 1);
+}
+
+Baker::Baker(const RayScene& scene, const BakeElements& elements, const BakeSettings& bake,
+             const ObscuranceSettings& obscurance, const RenderSettings& render)
+    : scene_(scene),
+      elements_(elements),
+      bake_(bake),
+      dmax_(obscurance.dmax ? *obscurance.dmax : default_dmax(scene.bounds())),
+      ambient_(resolve_ambient(scene.scene(), obscurance)),
+      ao_from_w_(obscurance.rho == "step" && !obscurance.color_bleeding) {
+  sampler_ = make_sampler(render.sampler, bake.rays, render.seed);
+  falloff_ = make_falloff(obscurance.rho);
+  estimator_ = std::make_unique<ObscuranceEstimator>(scene, *falloff_, *sampler_, dmax_, obscurance.color_bleeding,
+                                                     ambient_.average_reflectivity);
+  if (bake.ao && !ao_from_w_) {
+    step_ = make_falloff("step");
+    ao_estimator_ = std::make_unique<ObscuranceEstimator>(scene, *step_, *sampler_, dmax_, false, Rgb(1.0f));
+  }
+  if (elements.target == BakeTarget::Patch) {
+    patch_rays_ = patch_ray_budget(elements, bake.rays);
+    normals_.resize(scene.scene().objects.size());
+    for (size_t o = 0; o < normals_.size(); ++o)
+      if (!scene.scene().objects[o].mesh.normals.empty()) normals_[o] = vertex_normals(scene.scene().objects[o].mesh);
+  }
+}
+
+Baker::~Baker() = default;
+
+ObscuranceEstimate Baker::estimate_patch(size_t index, uint32_t rays, float* ao) const {
+  const BakeElement& e = elements_.elements[index];
+  const TriangleMesh& mesh = scene_.scene().objects[e.object].mesh;
+  const uint32_t* tri = &mesh.indices[3 * size_t(e.triangle)];
+  const std::vector<Vec3>& normals = normals_[e.object];
+  double sum[3] = {0, 0, 0}, sum2[3] = {0, 0, 0}, ao_sum = 0;
+  for (uint32_t j = 0; j < rays; ++j) {
+    // A uniform point of the sub-triangle (the square-root warp), then its parent barycentrics.
+    const Vec2 up = sampler_->get_2d(index, j, Dim::PixelFilter);
+    const float su = std::sqrt(up.x);
+    const float w1 = su * (1 - up.y), w2 = su * up.y, w0 = 1 - w1 - w2;
+    const Vec2 b = e.corner[0] * w0 + e.corner[1] * w1 + e.corner[2] * w2;
+    const float b0 = 1 - b.x - b.y;
+    const Vec3 p = mesh.positions[tri[0]] * b0 + mesh.positions[tri[1]] * b.x + mesh.positions[tri[2]] * b.y;
+    Vec3 ns = e.geometric_normal;
+    if (!normals.empty()) {
+      const Vec3 n = normals[tri[0]] * b0 + normals[tri[1]] * b.x + normals[tri[2]] * b.y;
+      const float len = length(n);
+      if (len > 0) ns = dot(n, e.geometric_normal) < 0 ? n / -len : n / len;
+    }
+    const Vec3 dir = Frame(ns).to_world(cosine_hemisphere(sampler_->get_2d(index, j, Dim::Obscurance)));
+    const Rgb v = estimator_->ray_value(p, e.geometric_normal, dir);
+    if (ao && ao_estimator_) ao_sum += ao_estimator_->ray_value(p, e.geometric_normal, dir).r;
+    for (int c = 0; c < 3; ++c) {
+      sum[c] += v[c];
+      sum2[c] += double(v[c]) * v[c];
+    }
+  }
+  ObscuranceEstimate out;
+  out.rays = out.traced = ao && ao_estimator_ ? 2 * rays : rays;
+  for (int c = 0; c < 3; ++c) {
+    const double mean = sum[c] / rays;
+    out.w[c] = static_cast<float>(mean);
+    out.variance[c] = rays > 1 ? static_cast<float>(std::max(0.0, sum2[c] - rays * mean * mean) / (rays - 1)) : 0.0f;
+  }
+  out.rays = rays;
+  if (ao) *ao = ao_estimator_ ? static_cast<float>(ao_sum / rays) : out.w.r;
+  return out;
+}
+
+bool Baker::starts_inside(const BakeElement& e, size_t index, uint32_t* rays) const {
+  // Inside a closed object every direction meets a back face; from open space most meet front
+  // faces or nothing. Unlimited distance: the enclosing object may be larger than dmax.
+  const uint32_t n = bake_.invalid_probe_rays;
+  if (n == 0) return false;
+  const Frame frame(e.normal);
+  const Vec3 origin = offset_origin(e.origin, e.geometric_normal);
+  uint32_t back = 0;
+  for (uint32_t j = 0; j < n; ++j) {
+    const Vec3 dir = frame.to_world(cosine_hemisphere(sampler_->get_2d(index, j, Dim::BsdfDirection)));
+    if (!(dot(dir, e.geometric_normal) > 0)) continue;
+    const Ray ray{origin, dir};
+    Hit hit;
+    if (scene_.intersect(ray, &hit) && !scene_.surface(ray, hit).front_face) ++back;
+  }
+  *rays += n;
+  return 2 * back > n;
+}
+
+uint64_t Baker::bake_range(size_t first, size_t last, BakeValues& values, const std::atomic<bool>* cancel,
+                           bool* stopped) const {
+  uint64_t rays = 0;
+  *stopped = false;
+  for (size_t i = first; i < last; ++i) {
+    if (cancel && cancel->load(std::memory_order_relaxed)) {
+      *stopped = true;
+      return rays;
+    }
+    const BakeElement& e = elements_.elements[i];
+    if (!e.usable) {
+      values.obscurance[i] = Rgb(0.0f);
+      values.valid[i] = 0;
+      continue;
+    }
+    float* ao = bake_.ao ? &values.ao[i] : nullptr;
+    const ObscuranceEstimate w = elements_.target == BakeTarget::Patch
+                                     ? estimate_patch(i, patch_rays_[i], ao)
+                                     : estimator_->estimate(e.origin, e.geometric_normal, e.normal, i, Dim::Obscurance);
+    values.obscurance[i] = w.w;
+    values.std_error[i] = w.standard_error();
+    values.rays[i] = w.traced;
+    if (bake_.ao && elements_.target != BakeTarget::Patch) {
+      if (ao_from_w_) {
+        values.ao[i] = w.w.r;
+      } else {
+        const ObscuranceEstimate a = ao_estimator_->estimate(e.origin, e.geometric_normal, e.normal, i, Dim::Obscurance);
+        values.ao[i] = a.w.r;
+        values.rays[i] += a.traced;
+      }
+    }
+    if (elements_.target == BakeTarget::Atlas) {
+      uint32_t probe = 0;
+      values.valid[i] = starts_inside(e, i, &probe) ? 0 : 1;
+      values.rays[i] += probe;
+    }
+    rays += values.rays[i];
+  }
+  return rays;
+}
+
+}  // namespace obscura

@@ -1,0 +1,70 @@
+// Estimates the obscurance of bake elements: W (eq. 3.6 / 4.3) at a vertex or texel from one
+// point, over a patch from points spread across it (the 4-D patch integral of 3.4.1), and the
+// optional ambient occlusion from the same directions. A value depends only on the element's
+// index, the seed and the settings, so any range can be (re)computed in any order or thread.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "accel/ray_scene.h"
+#include "bake/bake_elements.h"
+#include "bake/bake_settings.h"
+#include "obscurance/ambient.h"
+#include "obscurance/estimator.h"
+#include "render/settings.h"
+
+namespace obscura {
+
+// The per-element store. Later passes (moving objects, a GPU pass) overwrite ranges of it.
+struct BakeValues {
+  std::vector<Rgb> obscurance;   // W per element
+  std::vector<Rgb> std_error;    // standard error of W's estimate
+  std::vector<float> ao;         // ambient occlusion (empty unless asked for)
+  std::vector<uint32_t> rays;    // rays cast (patches: by area; atlas: plus the validity probe)
+  std::vector<uint8_t> valid;    // 0: the element's rays mostly start inside geometry (atlas texels)
+
+  void resize(size_t n, bool with_ao);
+  size_t size() const { return obscurance.size(); }
+};
+
+class Baker {
+ public:
+  // `obscurance` and `render` give dmax, rho, colour bleeding, the ambient term, sampler and seed.
+  Baker(const RayScene& scene, const BakeElements& elements, const BakeSettings& bake,
+        const ObscuranceSettings& obscurance, const RenderSettings& render);
+  ~Baker();
+
+  size_t element_count() const { return elements_.elements.size(); }
+  float dmax() const { return dmax_; }
+  const AmbientTerm& ambient() const { return ambient_; }
+  bool has_ao() const { return bake_.ao; }
+
+  // Bakes elements [first, last) into `values` (already resized). Disjoint ranges may run on
+  // different threads. Returns the rays traced, or stops early (leaving the rest untouched) and
+  // returns with `*stopped` set when `cancel` becomes true.
+  uint64_t bake_range(size_t first, size_t last, BakeValues& values, const std::atomic<bool>* cancel,
+                      bool* stopped) const;
+
+ private:
+  // W over patch `index` from `rays` origins spread over it; `ao` (when not null) receives the
+  // ambient occlusion of the same rays.
+  ObscuranceEstimate estimate_patch(size_t index, uint32_t rays, float* ao) const;
+  bool starts_inside(const BakeElement& e, size_t index, uint32_t* rays) const;
+
+  const RayScene& scene_;
+  const BakeElements& elements_;
+  BakeSettings bake_;
+  float dmax_;
+  AmbientTerm ambient_;
+  bool ao_from_w_;  // step rho without colour: W already is the ambient occlusion
+  std::unique_ptr<Sampler> sampler_;
+  std::unique_ptr<Falloff> falloff_, step_;
+  std::unique_ptr<ObscuranceEstimator> estimator_, ao_estimator_;
+  std::vector<uint32_t> patch_rays_;
+  std::vector<std::vector<Vec3>> normals_;  // per object shading normals (patches), empty: flat
+};
+
+}  // namespace obscura

@@ -1,0 +1,55 @@
+// PLY with per-vertex colours: opens in Blender, MeshLab and CloudCompare.
+#include <cstring>
+
+#include "bake/bake_export.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "image/tone_map.h"
+
+namespace obscura {
+
+namespace {
+template <typename T>
+void put(std::string& out, T v) {
+  out.append(reinterpret_cast<const char*>(&v), sizeof v);  // x86 and ARM: little-endian already
+}
+}  // namespace
+
+void write_bake_ply(const std::string& path, const std::vector<BakedMesh>& meshes) {
+  size_t vertices = 0, faces = 0;
+  for (const BakedMesh& m : meshes) {
+    if (m.obscurance.size() != m.positions.size())
+      throw InputError(path, "", "PLY holds per-vertex values: bake --target vertex or patch (atlases go to .glb)");
+    vertices += m.positions.size();
+    faces += m.indices.size() / 3;
+  }
+  if (vertices > UINT32_MAX) throw InputError(path, "", "too many vertices for a PLY file");
+  std::string out =
+      "ply\nformat binary_little_endian 1.0\ncomment obscura bake: red/green/blue are sRGB of the obscurance W,"
+      " obscurance_r/g/b linear W\nelement vertex " +
+      std::to_string(vertices) +
+      "\nproperty float x\nproperty float y\nproperty float z\nproperty float nx\nproperty float ny\nproperty float nz\n"
+      "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty float obscurance_r\n"
+      "property float obscurance_g\nproperty float obscurance_b\nproperty float ao\nelement face " +
+      std::to_string(faces) + "\nproperty list uchar uint vertex_indices\nend_header\n";
+  for (const BakedMesh& m : meshes) {
+    for (size_t v = 0; v < m.positions.size(); ++v) {
+      const Vec3 p = m.positions[v], n = m.normals.empty() ? Vec3{0, 0, 0} : m.normals[v];
+      const Rgb w = m.obscurance[v];
+      for (float f : {p.x, p.y, p.z, n.x, n.y, n.z}) put(out, f);
+      for (int c = 0; c < 3; ++c) put(out, to_srgb8(w[c]));
+      for (float f : {w.r, w.g, w.b, m.ao.empty() ? 0.0f : m.ao[v]}) put(out, f);
+    }
+  }
+  uint32_t base = 0;
+  for (const BakedMesh& m : meshes) {
+    for (size_t t = 0; t + 2 < m.indices.size(); t += 3) {
+      put(out, uint8_t(3));
+      for (int k = 0; k < 3; ++k) put(out, uint32_t(base + m.indices[t + k]));
+    }
+    base += static_cast<uint32_t>(m.positions.size());
+  }
+  write_file_atomically(path, out);
+}
+
+}  // namespace obscura

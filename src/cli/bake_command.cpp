@@ -1,0 +1,251 @@
+// obscura bake SCENE: obscurances per vertex, per patch or per lightmap texel, written for games
+// (glb, PLY, EXR/PNG lightmaps) and for analysis (CSV, JSON summary).
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+
+#include "accel/embree_device.h"
+#include "accel/ray_scene.h"
+#include "bake/bake_checkpoint.h"
+#include "bake/bake_export.h"
+#include "bake/bake_job.h"
+#include "bake/bake_preview.h"
+#include "cli/commands.h"
+#include "cli/estimator_options.h"
+#include "cli/format.h"
+#include "cli/progress_bar.h"
+#include "cli/scene_setup.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/json_values.h"
+#include "image/image_io.h"
+
+namespace obscura::cli {
+
+namespace {
+
+struct BakeOptions {
+  std::string scene;
+  std::string target = "vertex";
+  std::vector<std::string> outputs;
+  uint32_t rays = 64;
+  std::optional<float> patch_size, texels_per_unit;
+  std::optional<int> resolution;
+  int padding = 2;
+  std::string uv_set = "auto";
+  bool ao = false;
+  int png_depth = 8;
+  std::string preview, stats_json, checkpoint;
+  bool resume = false, progress = false;
+  double checkpoint_interval = 30;
+  std::optional<uint32_t> threads;
+  EstimatorOptions estimator;
+};
+
+std::string extension_of(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+// Every output is checked before the bake starts, so a long bake never fails at the end over a name.
+void check_outputs(const std::vector<std::string>& outputs, BakeTarget target) {
+  for (const std::string& out : outputs) {
+    const std::string ext = extension_of(out);
+    const bool per_vertex = target != BakeTarget::Atlas;
+    if (ext == ".csv" || ext == ".ply") {
+      if (!per_vertex)
+        throw InputError(out, "", ext + " holds per-vertex or per-patch values; an atlas goes to .exr, .png or .glb");
+    } else if (ext == ".exr" || ext == ".png") {
+      if (per_vertex) throw InputError(out, "", "lightmap images need --target atlas (use .glb, .ply or .csv)");
+    } else if (ext != ".glb" && ext != ".json") {
+      throw InputError(out, "", "unknown output format (use .glb, .ply, .csv, .exr, .png or .json)");
+    }
+    const std::filesystem::path dir = std::filesystem::path(out).parent_path();
+    std::error_code ec;
+    if (!dir.empty() && !std::filesystem::is_directory(dir, ec)) throw InputError(out, "", "directory does not exist");
+  }
+}
+
+int run_bake_command(const BakeOptions& o) {
+  LoadedScene loaded = load_for_command(o.scene);
+  ObscuranceSettings& obscurance = loaded.obscurance;
+  RenderSettings& render = loaded.render;
+  o.estimator.apply(obscurance, render);
+  if (o.threads) render.threads = *o.threads;
+  validate(obscurance);
+  validate(render);
+
+  BakeSettings bake;
+  bake.target = parse_bake_target(o.target, "--target");
+  bake.rays = o.rays;
+  bake.ao = o.ao;
+  bake.atlas.padding = o.padding;
+  bake.atlas.uv_set = o.uv_set;
+  if (o.texels_per_unit && o.resolution)
+    throw InputError("", "--resolution", "give either --resolution or --texels-per-unit, not both");
+  if (o.texels_per_unit) bake.atlas.texels_per_unit = *o.texels_per_unit;
+  else bake.atlas.resolution = o.resolution ? *o.resolution : 1024;
+  const float extent = max_component(loaded.scene.bounds().diagonal());
+  bake.patch_size = o.patch_size ? *o.patch_size : (extent > 0 ? extent / 32 : 1.0f);
+  validate(bake);
+  if (o.png_depth != 8 && o.png_depth != 16) throw InputError("", "--png-depth", "must be 8 or 16");
+  if (o.outputs.empty() && o.preview.empty() && o.stats_json.empty())
+    throw InputError("", "-o", "nothing to write: give an output (-o bake.glb, .ply, .csv, .exr, .png, .json)");
+  check_outputs(o.outputs, bake.target);
+  if (o.resume && o.checkpoint.empty()) throw InputError("", "--resume", "needs --checkpoint FILE");
+
+  EmbreeDevice device(render.threads);
+  const RayScene scene(device, loaded.scene);
+  Warnings warnings;
+  const BakeElements elements = make_bake_elements(loaded.scene, bake, warnings);
+  for (const std::string& line : warnings.summary())
+    std::fprintf(stderr, "obscura: warning: %s: %s\n", loaded.scene.source.c_str(), line.c_str());
+  const Baker baker(scene, elements, bake, obscurance, render);
+
+  const nlohmann::json settings = {{"bake", to_json(bake)},
+                                   {"obscurance", to_json(obscurance)},
+                                   {"sampler", render.sampler},
+                                   {"seed", render.seed},
+                                   {"dmax", baker.dmax()}};
+  BakeJobOptions job;
+  job.threads = render.threads;
+  job.checkpoint = o.checkpoint;
+  job.resume = o.resume;
+  job.checkpoint_interval = o.checkpoint_interval;
+  job.fingerprint = bake_fingerprint(loaded.scene, settings, elements.elements.size());
+
+  Progress progress;
+  cancel_on_interrupt(progress);
+  BakeValues values;
+  BakeRunStats stats;
+  try {
+    ProgressBar bar(progress, std::string("bake ") + bake_target_name(bake.target), o.progress);
+    stats = run_bake(baker, values, job, &progress);
+  } catch (const Cancelled&) {
+    if (!o.checkpoint.empty())
+      std::fprintf(stderr, "\nobscura: checkpoint saved to %s; add --resume to continue\n", o.checkpoint.c_str());
+    throw;
+  }
+
+  size_t invalid = 0;
+  for (uint8_t v : values.valid) invalid += v ? 0 : 1;
+  if (bake.target == BakeTarget::Atlas) invalid -= std::min(invalid, elements.unusable);
+  const double mrays = stats.seconds > 0 ? stats.rays / stats.seconds / 1e6 : 0;
+  const AmbientTerm& ambient = baker.ambient();
+
+  // Outputs: meshes and lightmaps are built once, whatever the number of files.
+  std::optional<Image> lightmap;
+  if (bake.target == BakeTarget::Atlas) lightmap = lightmap_image(elements, values, bake.atlas.padding);
+  std::optional<std::vector<BakedMesh>> meshes;
+  const auto get_meshes = [&]() -> const std::vector<BakedMesh>& {
+    if (!meshes) meshes = baked_meshes(loaded.scene, elements, values);
+    return *meshes;
+  };
+  nlohmann::json summary = {
+      {"scene", loaded.scene.source},
+      {"target", bake_target_name(bake.target)},
+      {"elements", elements.elements.size()},
+      {"invalid_elements", invalid},
+      {"resumed_elements", stats.resumed_elements},
+      {"rays", stats.rays},
+      {"seconds", stats.seconds},
+      {"build_seconds", scene.build_seconds()},
+      {"mrays_per_s", mrays},
+      {"triangles", loaded.scene.triangle_count()},
+      {"dmax", baker.dmax()},
+      {"Rave", to_json_array(ambient.average_reflectivity)},
+      {"IA", to_json_array(ambient.ambient_intensity)},
+      {"outputs", o.outputs},
+      {"settings", settings}};
+  if (lightmap)
+    summary["atlas"] = {{"width", elements.atlas.width},
+                        {"height", elements.atlas.height},
+                        {"charts", elements.atlas.chart_count},
+                        {"texels_per_unit", elements.atlas.texels_per_unit},
+                        {"generated", elements.atlas.generated},
+                        {"texels", elements.texels.size()}};
+  for (const std::string& out : o.outputs) {
+    const std::string ext = extension_of(out);
+    if (ext == ".csv") write_bake_csv(out, elements, values);
+    else if (ext == ".ply") write_bake_ply(out, get_meshes());
+    else if (ext == ".exr") write_exr(out, *lightmap);
+    else if (ext == ".png")
+      write_png(out, *lightmap, "obscurance", o.png_depth == 16 ? PngEncoding::Linear16 : PngEncoding::Srgb8);
+    else if (ext == ".json") write_file_atomically(out, summary.dump(2) + "\n");
+    else if (ext == ".glb") {
+      std::optional<GlbLightmap> maps;
+      if (lightmap) {
+        Image occlusion(lightmap->width, lightmap->height);
+        ImageLayer& grey = occlusion.add_layer("occlusion");
+        const ImageLayer& w = *lightmap->find("obscurance");
+        const ImageLayer* ao = lightmap->find("ao");
+        for (size_t k = 0; k < grey.pixels.size(); ++k)
+          grey.pixels[k] = Rgb(occlusion_value(w.pixels[k], ao ? &ao->pixels[k].r : nullptr,
+                                               obscurance.color_bleeding, ambient.average_reflectivity));
+        maps = GlbLightmap{encode_png(*lightmap, "obscurance", PngEncoding::Srgb8, out),
+                           encode_png(occlusion, "occlusion", PngEncoding::Linear8, out)};
+      }
+      write_bake_glb(out, loaded.scene, get_meshes(), maps ? &*maps : nullptr);
+    }
+  }
+  if (!o.preview.empty()) {
+    const Image preview = render_bake_preview(scene, loaded.camera, render.width, render.height, elements, values,
+                                              lightmap ? &*lightmap : nullptr, render.threads);
+    write_png(o.preview, preview, "obscurance");
+  }
+  if (!o.stats_json.empty()) write_file_atomically(o.stats_json, summary.dump(2) + "\n");
+  if (!o.checkpoint.empty()) {
+    std::error_code ec;
+    std::filesystem::remove(o.checkpoint, ec);  // the outputs hold everything it had
+  }
+
+  std::fprintf(stderr,
+               "obscura: bake %s: %s elements, %u rays each: %.3f s (+%.3f s BVH build), %s rays, %.2f Mrays/s; "
+               "dmax %g, Rave (%.3f, %.3f, %.3f), IA (%.3f, %.3f, %.3f)\n",
+               bake_target_name(bake.target), format_count(elements.elements.size()).c_str(), bake.rays,
+               stats.seconds, scene.build_seconds(), format_count(stats.rays).c_str(), mrays, baker.dmax(),
+               ambient.average_reflectivity.r, ambient.average_reflectivity.g, ambient.average_reflectivity.b,
+               ambient.ambient_intensity.r, ambient.ambient_intensity.g, ambient.ambient_intensity.b);
+  if (stats.resumed_elements)
+    std::fprintf(stderr, "obscura: %s elements came from the checkpoint\n", format_count(stats.resumed_elements).c_str());
+  if (lightmap)
+    std::fprintf(stderr, "obscura: atlas %dx%d, %u charts (%s), %.4g texels per unit, %s texels, %zu invalid (filled)\n",
+                 elements.atlas.width, elements.atlas.height, elements.atlas.chart_count,
+                 elements.atlas.generated ? "generated" : "mesh UVs", elements.atlas.texels_per_unit,
+                 format_count(elements.texels.size()).c_str(), invalid);
+  return 0;
+}
+
+}  // namespace
+
+Command add_bake_command(CLI::App& app) {
+  auto o = std::make_shared<BakeOptions>();
+  CLI::App* c = app.add_subcommand("bake", "Bake obscurance maps: per vertex, per patch or into a lightmap atlas");
+  c->add_option("scene", o->scene, "Scene: builtin:NAME, a .json scene, or a mesh file (.obj .ply .gltf .glb)")
+      ->required();
+  c->add_option("--target", o->target, "vertex (default), patch or atlas")
+      ->check(CLI::IsMember({"vertex", "patch", "atlas"}));
+  c->add_option("-o,--output", o->outputs,
+                "Output(s) by extension: .glb, .ply, .csv (vertex/patch), .exr, .png (atlas), .json (summary)");
+  c->add_option("--rays", o->rays, "Obscurance rays per element (default 64; patches: the mean, by area)");
+  c->add_option("--patch-size", o->patch_size, "Largest patch edge in world units (default: 1/32 of the scene)");
+  c->add_option("--texels-per-unit", o->texels_per_unit, "Atlas texel density (instead of --resolution)");
+  c->add_option("--resolution", o->resolution, "Atlas size in texels, square (default 1024)");
+  c->add_option("--padding", o->padding, "Texels between charts, dilated into after the bake (default 2)");
+  c->add_option("--uv-set", o->uv_set, "Lightmap UVs: auto (default: the meshes' second UV set, else generated), 0, 1")
+      ->check(CLI::IsMember({"auto", "0", "1"}));
+  c->add_flag("--ao", o->ao, "Also bake ambient occlusion (step rho, no colour, distance dmax)");
+  c->add_option("--png-depth", o->png_depth, "PNG lightmaps: 8 (sRGB, default) or 16 (linear)");
+  c->add_option("--preview", o->preview, "Render the baked result from the scene camera to this PNG");
+  c->add_option("--stats-json", o->stats_json, "Write the summary (elements, rays, seconds, Rave, IA, settings)");
+  c->add_option("--checkpoint", o->checkpoint, "Save finished work to this file while baking (removed when done)");
+  c->add_flag("--resume", o->resume, "Continue from --checkpoint; the result equals an uninterrupted bake");
+  c->add_option("--checkpoint-interval", o->checkpoint_interval, "Seconds between checkpoint saves (default 30)");
+  c->add_option("--threads", o->threads, "Worker threads (default: all cores)");
+  c->add_flag("--progress", o->progress, "Draw the progress bar even when stderr is not a terminal");
+  o->estimator.add_to(*c);
+  return [o] { return run_bake_command(*o); };
+}
+
+}  // namespace obscura::cli

@@ -1,0 +1,19 @@
+// Number formatting shared by the commands' summary lines.
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+#include <string>
+
+namespace obscura::cli {
+
+// 1234567 -> "1.23M", 12345 -> "12.3k".
+inline std::string format_count(uint64_t n) {
+  char buf[32];
+  if (n >= 1000000) std::snprintf(buf, sizeof buf, "%.2fM", n / 1e6);
+  else if (n >= 1000) std::snprintf(buf, sizeof buf, "%.1fk", n / 1e3);
+  else std::snprintf(buf, sizeof buf, "%llu", static_cast<unsigned long long>(n));
+  return buf;
+}
+
+}  // namespace obscura::cli

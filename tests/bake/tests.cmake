@@ -1,0 +1,1 @@
+obscura_test(bake_tests bake/bake_test.cpp)
