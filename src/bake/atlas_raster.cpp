@@ -1,4 +1,6 @@
-// Conservative rasterisation of an atlas: which texels stand for which surface points.
+// Conservative rasterisation of an atlas: which texels stand for which surface points. Rows are
+// swept top to bottom with the triangles that span them, so texels come out in row-major order
+// without a per-texel buffer for the whole atlas.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -22,82 +24,128 @@ void closest_on_segment(P2 a, P2 b, P2 c, double& t, double& d2) {
   d2 = dx * dx + dy * dy;
 }
 
+// A triangle in texel coordinates (x right, y down), with the rows it overlaps.
+struct RasterTriangle {
+  P2 p[3];
+  double area2;  // twice the signed area
+  uint32_t object, triangle;
+  uint64_t order;  // (object, triangle) as one number: the lower wins ties
+  int y0, y1;
+};
+
+// The columns [x0, x1] whose texels in the slab [y, y + 1] overlap the triangle: the x extent of
+// the triangle clipped to the slab (convex, so every column inside it overlaps).
+bool row_span(const RasterTriangle& t, int y, int width, int& x0, int& x1) {
+  double lo = INFINITY, hi = -INFINITY;
+  const double top = y, bottom = y + 1.0;
+  for (int k = 0; k < 3; ++k) {
+    const P2 a = t.p[k], b = t.p[(k + 1) % 3];
+    if (a.y >= top && a.y <= bottom) lo = std::min(lo, a.x), hi = std::max(hi, a.x);
+    for (const double line : {top, bottom})
+      if ((a.y < line) != (b.y < line) && a.y != b.y) {
+        const double x = a.x + (line - a.y) / (b.y - a.y) * (b.x - a.x);
+        lo = std::min(lo, x), hi = std::max(hi, x);
+      }
+  }
+  if (!(lo < hi)) return false;
+  x0 = std::max(0, static_cast<int>(std::floor(lo)));
+  x1 = std::min(width - 1, static_cast<int>(std::ceil(hi)) - 1);
+  return x0 <= x1;
+}
+
 struct Candidate {
   LightmapTexel texel;
   double distance2 = 0;  // 0 when the centre is covered
+  uint64_t order = 0;
+  int row = -1;  // the row this candidate belongs to; -1: none yet
 };
+
+// The surface point texel (x, y) takes from triangle t.
+Candidate evaluate(const RasterTriangle& t, int x, int y) {
+  const P2 c{x + 0.5, y + 0.5};
+  double b1 = cross(t.p[0], c, t.p[2]) / t.area2;
+  double b2 = cross(t.p[0], t.p[1], c) / t.area2;
+  const bool covered = b1 >= 0 && b2 >= 0 && b1 + b2 <= 1;
+  double d2 = 0;
+  if (!covered) {
+    double s, e;
+    closest_on_segment(t.p[0], t.p[1], c, s, d2);
+    b1 = s, b2 = 0;
+    closest_on_segment(t.p[1], t.p[2], c, s, e);
+    if (e < d2) d2 = e, b1 = 1 - s, b2 = s;
+    closest_on_segment(t.p[2], t.p[0], c, s, e);
+    if (e < d2) d2 = e, b1 = 0, b2 = 1 - s;
+  }
+  return {{static_cast<uint32_t>(x), static_cast<uint32_t>(y), t.object, t.triangle, static_cast<float>(b1),
+           static_cast<float>(b2), covered},
+          d2, t.order, y};
+}
+
+// Covering beats not covering; then the nearer; then the lower (object, triangle).
+bool better(const Candidate& a, const Candidate& b) {
+  if (a.texel.centre_covered != b.texel.centre_covered) return a.texel.centre_covered;
+  if (!a.texel.centre_covered && a.distance2 != b.distance2) return a.distance2 < b.distance2;
+  return a.order < b.order;
+}
 
 }  // namespace
 
 std::vector<LightmapTexel> rasterize_atlas(const Scene& scene, const LightmapAtlas& atlas) {
   const int w = atlas.width, h = atlas.height;
   if (w <= 0 || h <= 0) return {};
-  std::vector<uint32_t> slot(static_cast<size_t>(w) * h, UINT32_MAX);
-  std::vector<Candidate> candidates;
+  std::vector<RasterTriangle> tris;
+  double estimate = 0;
   for (size_t o = 0; o < scene.objects.size() && o < atlas.corner_uvs.size(); ++o) {
     const auto& corners = atlas.corner_uvs[o];
-    const size_t triangles = std::min(scene.objects[o].mesh.triangle_count(), corners.size() / 3);
-    for (size_t t = 0; t < triangles; ++t) {
-      P2 p[3];
-      for (int k = 0; k < 3; ++k) p[k] = {corners[3 * t + k].x * static_cast<double>(w), (1 - corners[3 * t + k].y) * static_cast<double>(h)};
-      const double area2 = cross(p[0], p[1], p[2]);
-      if (!(std::fabs(area2) > 1e-12) || !std::isfinite(area2)) continue;
-      const double sign = area2 > 0 ? 1 : -1;
-      const double x_lo = std::min({p[0].x, p[1].x, p[2].x}), x_hi = std::max({p[0].x, p[1].x, p[2].x});
-      const double y_lo = std::min({p[0].y, p[1].y, p[2].y}), y_hi = std::max({p[0].y, p[1].y, p[2].y});
-      const int x0 = std::max(0, static_cast<int>(std::floor(x_lo))), x1 = std::min(w - 1, static_cast<int>(std::ceil(x_hi)) - 1);
-      const int y0 = std::max(0, static_cast<int>(std::floor(y_lo))), y1 = std::min(h - 1, static_cast<int>(std::ceil(y_hi)) - 1);
-      // Edge k's function sign * cross(p[k], p[k+1], q) = a q.x + b q.y + c is positive inside.
-      double ea[3], eb[3], ec[3];
-      for (int k = 0; k < 3; ++k) {
-        const P2 a = p[k], b = p[(k + 1) % 3];
-        ea[k] = -sign * (b.y - a.y);
-        eb[k] = sign * (b.x - a.x);
-        ec[k] = -(ea[k] * a.x + eb[k] * a.y);
-      }
-      for (int y = y0; y <= y1; ++y)
-        for (int x = x0; x <= x1; ++x) {
-          bool touches = true;
-          for (int k = 0; k < 3 && touches; ++k) {
-            // The edge function's largest value over the texel's square, at the corner it points to.
-            const double qx = x + (ea[k] > 0 ? 1 : 0), qy = y + (eb[k] > 0 ? 1 : 0);
-            touches = ea[k] * qx + eb[k] * qy + ec[k] > 0;
-          }
-          if (!touches) continue;
-          const P2 c{x + 0.5, y + 0.5};
-          double b1 = cross(p[0], c, p[2]) / cross(p[0], p[1], p[2]);
-          double b2 = cross(p[0], p[1], c) / cross(p[0], p[1], p[2]);
-          const bool covered = b1 >= 0 && b2 >= 0 && b1 + b2 <= 1;
-          double d2 = 0;
-          if (!covered) {
-            double s, e;
-            closest_on_segment(p[0], p[1], c, s, d2);
-            b1 = s, b2 = 0;
-            closest_on_segment(p[1], p[2], c, s, e);
-            if (e < d2) d2 = e, b1 = 1 - s, b2 = s;
-            closest_on_segment(p[2], p[0], c, s, e);
-            if (e < d2) d2 = e, b1 = 0, b2 = 1 - s;
-          }
-          const size_t i = static_cast<size_t>(y) * w + x;
-          const Candidate next{{static_cast<uint32_t>(x), static_cast<uint32_t>(y), static_cast<uint32_t>(o),
-                                static_cast<uint32_t>(t), static_cast<float>(b1), static_cast<float>(b2), covered},
-                               d2};
-          if (slot[i] == UINT32_MAX) {
-            slot[i] = static_cast<uint32_t>(candidates.size());
-            candidates.push_back(next);
-            continue;
-          }
-          // First covering triangle wins; otherwise the nearest, the first on ties.
-          Candidate& best = candidates[slot[i]];
-          if (best.texel.centre_covered) continue;
-          if (covered || d2 < best.distance2) best = next;
-        }
+    const size_t n = std::min(scene.objects[o].mesh.triangle_count(), corners.size() / 3);
+    for (size_t t = 0; t < n; ++t) {
+      RasterTriangle r;
+      for (int k = 0; k < 3; ++k)
+        r.p[k] = {corners[3 * t + k].x * static_cast<double>(w), (1 - corners[3 * t + k].y) * static_cast<double>(h)};
+      r.area2 = cross(r.p[0], r.p[1], r.p[2]);
+      if (!(std::fabs(r.area2) > 1e-12) || !std::isfinite(r.area2)) continue;
+      const double y_lo = std::min({r.p[0].y, r.p[1].y, r.p[2].y}), y_hi = std::max({r.p[0].y, r.p[1].y, r.p[2].y});
+      r.y0 = std::max(0, static_cast<int>(std::floor(y_lo)));
+      r.y1 = std::min(h - 1, static_cast<int>(std::ceil(y_hi)) - 1);
+      if (r.y0 > r.y1) continue;
+      r.object = static_cast<uint32_t>(o);
+      r.triangle = static_cast<uint32_t>(t);
+      r.order = static_cast<uint64_t>(o) << 32 | t;
+      estimate += std::fabs(r.area2) / 2 + (y_hi - y_lo) * 2 + 2;
+      tris.push_back(r);
     }
   }
+  // Triangles by their first row (a counting sort).
+  std::vector<uint32_t> first(static_cast<size_t>(h) + 1, 0), by_row(tris.size());
+  for (const RasterTriangle& t : tris) ++first[t.y0 + 1];
+  for (int y = 0; y < h; ++y) first[y + 1] += first[y];
+  {
+    std::vector<uint32_t> fill(first.begin(), first.end() - 1);
+    for (uint32_t i = 0; i < tris.size(); ++i) by_row[fill[tris[i].y0]++] = i;
+  }
   std::vector<LightmapTexel> texels;
-  texels.reserve(candidates.size());
-  for (uint32_t s : slot)
-    if (s != UINT32_MAX) texels.push_back(candidates[s].texel);
+  texels.reserve(static_cast<size_t>(std::min(estimate, static_cast<double>(w) * h)));  // untouched pages cost nothing
+  std::vector<Candidate> row(w);
+  std::vector<uint32_t> active;
+  for (int y = 0; y < h; ++y) {
+    active.insert(active.end(), by_row.begin() + first[y], by_row.begin() + first[y + 1]);
+    int row_lo = w, row_hi = -1;
+    for (uint32_t i : active) {
+      const RasterTriangle& t = tris[i];
+      int x0, x1;
+      if (!row_span(t, y, w, x0, x1)) continue;
+      row_lo = std::min(row_lo, x0), row_hi = std::max(row_hi, x1);
+      for (int x = x0; x <= x1; ++x) {
+        Candidate& best = row[x];
+        if (best.row == y && best.texel.centre_covered && best.order < t.order) continue;
+        const Candidate next = evaluate(t, x, y);
+        if (best.row != y || better(next, best)) best = next;
+      }
+    }
+    for (int x = row_lo; x <= row_hi; ++x)
+      if (row[x].row == y) texels.push_back(row[x].texel);
+    active.erase(std::remove_if(active.begin(), active.end(), [&](uint32_t i) { return tris[i].y1 <= y; }), active.end());
+  }
   return texels;
 }
 
