@@ -9,6 +9,9 @@
 #include <cmath>
 #include <numeric>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "core/frame.h"
 
 namespace obscura::atlas {
@@ -315,47 +318,70 @@ struct ObjectCharts {
 
 }  // namespace
 
-std::vector<Chart> make_charts(const Scene& scene, size_t& zero_area) {
+namespace {
+
+// The charts of one object, in flood-fill seed order.
+std::vector<Chart> object_charts(const TriangleMesh& mesh, uint32_t object, size_t& zero_area) {
   const float cos_cone = static_cast<float>(std::cos(kChartConeDegrees * kPi / 180));
   std::vector<Chart> charts;
+  const size_t n = mesh.triangle_count();
+  if (n == 0) return charts;
+  const Adjacency adj = edge_adjacency(mesh.indices, weld(mesh.positions));
+  std::vector<Vec3> normal(n);
+  std::vector<float> area(n);
+  std::vector<uint8_t> assigned(n, 0);
+  for (size_t t = 0; t < n; ++t) {
+    const Vec3 p0 = mesh.positions[mesh.indices[3 * t]];
+    const Vec3 c = cross(mesh.positions[mesh.indices[3 * t + 1]] - p0, mesh.positions[mesh.indices[3 * t + 2]] - p0);
+    const float l = length(c);
+    if (!(l > 0) || !std::isfinite(l)) {
+      assigned[t] = 1;
+      ++zero_area;
+      continue;
+    }
+    normal[t] = c / l;
+    area[t] = l / 2;
+  }
+  ObjectCharts oc{object, mesh, adj, normal, area, std::vector<uint32_t>(n), std::vector<uint32_t>(n, 0)};
+  std::vector<uint32_t> members;
+  for (uint32_t seed = 0; seed < n; ++seed) {
+    if (assigned[seed]) continue;
+    members.assign(1, seed);
+    assigned[seed] = 1;
+    for (size_t i = 0; i < members.size(); ++i) {
+      const uint32_t t = members[i];
+      for (uint32_t a = adj.start[t]; a < adj.start[t + 1]; ++a) {
+        const uint32_t nb = adj.neighbours[a];
+        if (assigned[nb] || dot(normal[nb], normal[seed]) < cos_cone) continue;
+        assigned[nb] = 1;
+        members.push_back(nb);
+      }
+    }
+    oc.flatten(members, cos_cone, charts);
+  }
+  return charts;
+}
+
+}  // namespace
+
+std::vector<Chart> make_charts(const Scene& scene, size_t& zero_area) {
+  // Objects in parallel, each into its own slot, joined in object order: the same charts on any
+  // number of threads.
+  const size_t objects = scene.objects.size();
+  std::vector<std::vector<Chart>> per_object(objects);
+  std::vector<size_t> zero(objects, 0);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, objects, 1), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t o = r.begin(); o != r.end(); ++o)
+      per_object[o] = object_charts(scene.objects[o].mesh, static_cast<uint32_t>(o), zero[o]);
+  });
+  std::vector<Chart> charts;
+  size_t total = 0;
+  for (const auto& c : per_object) total += c.size();
+  charts.reserve(total);
   zero_area = 0;
-  for (uint32_t o = 0; o < scene.objects.size(); ++o) {
-    const TriangleMesh& mesh = scene.objects[o].mesh;
-    const size_t n = mesh.triangle_count();
-    if (n == 0) continue;
-    const Adjacency adj = edge_adjacency(mesh.indices, weld(mesh.positions));
-    std::vector<Vec3> normal(n);
-    std::vector<float> area(n);
-    std::vector<uint8_t> assigned(n, 0);
-    for (size_t t = 0; t < n; ++t) {
-      const Vec3 p0 = mesh.positions[mesh.indices[3 * t]];
-      const Vec3 c = cross(mesh.positions[mesh.indices[3 * t + 1]] - p0, mesh.positions[mesh.indices[3 * t + 2]] - p0);
-      const float l = length(c);
-      if (!(l > 0) || !std::isfinite(l)) {
-        assigned[t] = 1;
-        ++zero_area;
-        continue;
-      }
-      normal[t] = c / l;
-      area[t] = l / 2;
-    }
-    ObjectCharts oc{o, mesh, adj, normal, area, std::vector<uint32_t>(n), std::vector<uint32_t>(n, 0)};
-    std::vector<uint32_t> members;
-    for (uint32_t seed = 0; seed < n; ++seed) {
-      if (assigned[seed]) continue;
-      members.assign(1, seed);
-      assigned[seed] = 1;
-      for (size_t i = 0; i < members.size(); ++i) {
-        const uint32_t t = members[i];
-        for (uint32_t a = adj.start[t]; a < adj.start[t + 1]; ++a) {
-          const uint32_t nb = adj.neighbours[a];
-          if (assigned[nb] || dot(normal[nb], normal[seed]) < cos_cone) continue;
-          assigned[nb] = 1;
-          members.push_back(nb);
-        }
-      }
-      oc.flatten(members, cos_cone, charts);
-    }
+  for (size_t o = 0; o < objects; ++o) {
+    zero_area += zero[o];
+    for (Chart& c : per_object[o]) charts.push_back(std::move(c));
   }
   return charts;
 }

@@ -55,7 +55,7 @@ float fit_density(const std::vector<Chart>& charts, int resolution, int padding,
                   std::vector<ChartPlacement>& placements) {
   const std::vector<uint32_t> order = packing_order(charts);
   if (!pack_charts(charts, order, 0, resolution, padding, placements))
-    throw InputError(source, "option resolution",
+    throw InputError(source, "--resolution",
                      std::to_string(charts.size()) + " charts do not fit in " + std::to_string(resolution) + "^2 texels with padding " +
                          std::to_string(padding) + "; raise the resolution");
   // Above `hi` the boxes alone would cover more than the atlas.
@@ -87,7 +87,7 @@ int fit_resolution(const std::vector<Chart>& charts, float texels_per_unit, int 
   const double bound = std::max(std::ceil(std::sqrt(area)) + padding, static_cast<double>(largest + 2 * padding));
   const auto fits = [&](int r) { return pack_charts(charts, order, texels_per_unit, r, padding, placements); };
   const auto too_large = [&] {
-    return InputError(source, "option texels_per_unit",
+    return InputError(source, "--texels-per-unit",
                       "the atlas would exceed " + std::to_string(kMaxResolution) + "^2 texels; lower the density");
   };
   if (bound > kMaxResolution) throw too_large();

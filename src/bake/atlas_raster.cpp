@@ -1,10 +1,13 @@
-// Conservative rasterisation of an atlas: which texels stand for which surface points. Rows are
-// swept top to bottom with the triangles that span them, so texels come out in row-major order
+// Conservative rasterisation of an atlas: which texels stand for which surface points. Bands of rows
+// are swept top to bottom with the triangles that span them, so texels come out in row-major order
 // without a per-texel buffer for the whole atlas.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include "bake/lightmap_atlas.h"
 
@@ -94,7 +97,6 @@ std::vector<LightmapTexel> rasterize_atlas(const Scene& scene, const LightmapAtl
   const int w = atlas.width, h = atlas.height;
   if (w <= 0 || h <= 0) return {};
   std::vector<RasterTriangle> tris;
-  double estimate = 0;
   for (size_t o = 0; o < scene.objects.size() && o < atlas.corner_uvs.size(); ++o) {
     const auto& corners = atlas.corner_uvs[o];
     const size_t n = std::min(scene.objects[o].mesh.triangle_count(), corners.size() / 3);
@@ -111,7 +113,6 @@ std::vector<LightmapTexel> rasterize_atlas(const Scene& scene, const LightmapAtl
       r.object = static_cast<uint32_t>(o);
       r.triangle = static_cast<uint32_t>(t);
       r.order = static_cast<uint64_t>(o) << 32 | t;
-      estimate += std::fabs(r.area2) / 2 + (y_hi - y_lo) * 2 + 2;
       tris.push_back(r);
     }
   }
@@ -123,28 +124,48 @@ std::vector<LightmapTexel> rasterize_atlas(const Scene& scene, const LightmapAtl
     std::vector<uint32_t> fill(first.begin(), first.end() - 1);
     for (uint32_t i = 0; i < tris.size(); ++i) by_row[fill[tris[i].y0]++] = i;
   }
-  std::vector<LightmapTexel> texels;
-  texels.reserve(static_cast<size_t>(std::min(estimate, static_cast<double>(w) * h)));  // untouched pages cost nothing
-  std::vector<Candidate> row(w);
-  std::vector<uint32_t> active;
-  for (int y = 0; y < h; ++y) {
-    active.insert(active.end(), by_row.begin() + first[y], by_row.begin() + first[y + 1]);
-    int row_lo = w, row_hi = -1;
-    for (uint32_t i : active) {
-      const RasterTriangle& t = tris[i];
-      int x0, x1;
-      if (!row_span(t, y, w, x0, x1)) continue;
-      row_lo = std::min(row_lo, x0), row_hi = std::max(row_hi, x1);
-      for (int x = x0; x <= x1; ++x) {
-        Candidate& best = row[x];
-        if (best.row == y && best.texel.centre_covered && best.order < t.order) continue;
-        const Candidate next = evaluate(t, x, y);
-        if (best.row != y || better(next, best)) best = next;
+  // Bands of rows in parallel, each sweeping its rows with the triangles that reach into it, joined
+  // in row order: the same texels on any number of threads.
+  constexpr int kBand = 32;
+  const int bands = (h + kBand - 1) / kBand;
+  std::vector<std::vector<uint32_t>> carried(bands);  // triangles starting above the band
+  for (uint32_t i = 0; i < tris.size(); ++i)
+    for (int band = tris[i].y0 / kBand + 1; band <= tris[i].y1 / kBand; ++band) carried[band].push_back(i);
+  std::vector<std::vector<LightmapTexel>> out(bands);
+  tbb::parallel_for(tbb::blocked_range<int>(0, bands, 1), [&](const tbb::blocked_range<int>& range) {
+    std::vector<Candidate> row(w);
+    for (int band = range.begin(); band != range.end(); ++band) {
+      std::vector<uint32_t> active = std::move(carried[band]);
+      std::vector<LightmapTexel>& texels = out[band];
+      for (int y = band * kBand; y < std::min(h, (band + 1) * kBand); ++y) {
+        active.insert(active.end(), by_row.begin() + first[y], by_row.begin() + first[y + 1]);
+        int row_lo = w, row_hi = -1;
+        for (uint32_t i : active) {
+          const RasterTriangle& t = tris[i];
+          int x0, x1;
+          if (!row_span(t, y, w, x0, x1)) continue;
+          row_lo = std::min(row_lo, x0), row_hi = std::max(row_hi, x1);
+          for (int x = x0; x <= x1; ++x) {
+            Candidate& best = row[x];
+            if (best.row == y && best.texel.centre_covered && best.order < t.order) continue;
+            const Candidate next = evaluate(t, x, y);
+            if (best.row != y || better(next, best)) best = next;
+          }
+        }
+        for (int x = row_lo; x <= row_hi; ++x)
+          if (row[x].row == y) texels.push_back(row[x].texel);
+        active.erase(std::remove_if(active.begin(), active.end(), [&](uint32_t i) { return tris[i].y1 <= y; }),
+                     active.end());
       }
     }
-    for (int x = row_lo; x <= row_hi; ++x)
-      if (row[x].row == y) texels.push_back(row[x].texel);
-    active.erase(std::remove_if(active.begin(), active.end(), [&](uint32_t i) { return tris[i].y1 <= y; }), active.end());
+  });
+  size_t total = 0;
+  for (const auto& band : out) total += band.size();
+  std::vector<LightmapTexel> texels;
+  texels.reserve(total);
+  for (auto& band : out) {
+    texels.insert(texels.end(), band.begin(), band.end());
+    std::vector<LightmapTexel>().swap(band);
   }
   return texels;
 }

@@ -63,10 +63,10 @@ LightmapAtlas from_uv_set(const Scene& scene, const AtlasOptions& options, int s
   int resolution = options.resolution;
   if (resolution == 0) {
     if (!(uv > 0) || !(world > 0))
-      throw InputError(scene.source, "option uv_set", "UV set " + std::to_string(set) + " covers no area");
+      throw InputError(scene.source, "--uv-set", "UV set " + std::to_string(set) + " covers no area");
     const double r = std::ceil(options.texels_per_unit * std::sqrt(world / uv));
     if (r > atlas::kMaxResolution)
-      throw InputError(scene.source, "option texels_per_unit",
+      throw InputError(scene.source, "--texels-per-unit",
                        "the atlas would exceed " + std::to_string(atlas::kMaxResolution) + "^2 texels; lower the density");
     resolution = std::max(1, static_cast<int>(r));
   }
@@ -118,25 +118,25 @@ LightmapAtlas generate(const Scene& scene, const AtlasOptions& options, Warnings
 
 LightmapAtlas build_atlas(const Scene& scene, const AtlasOptions& options, Warnings& warnings) {
   if (!(options.texels_per_unit >= 0) || !std::isfinite(options.texels_per_unit))
-    throw InputError(scene.source, "option texels_per_unit", "must be a positive number");
-  if (options.resolution < 0) throw InputError(scene.source, "option resolution", "must be positive");
+    throw InputError(scene.source, "--texels-per-unit", "must be a positive number");
+  if (options.resolution < 0) throw InputError(scene.source, "--resolution", "must be positive");
   if ((options.texels_per_unit > 0) == (options.resolution > 0))
-    throw InputError(scene.source, "option texels_per_unit", "give exactly one of texels_per_unit and resolution");
+    throw InputError(scene.source, "--texels-per-unit", "give exactly one of --texels-per-unit and --resolution");
   if (options.resolution > atlas::kMaxResolution)
-    throw InputError(scene.source, "option resolution", "at most " + std::to_string(atlas::kMaxResolution));
-  if (options.padding < 0) throw InputError(scene.source, "option padding", "must not be negative");
+    throw InputError(scene.source, "--resolution", "at most " + std::to_string(atlas::kMaxResolution));
+  if (options.padding < 0) throw InputError(scene.source, "--padding", "must not be negative");
 
   if (options.uv_set == "0" || options.uv_set == "1") {
     const int set = options.uv_set == "0" ? 0 : 1;
     for (const SceneObject& o : scene.objects)
       if (!has_uv_set(o.mesh, set))
-        throw InputError(scene.source, "option uv_set",
+        throw InputError(scene.source, "--uv-set",
                          "object '" + o.name + "' has no UV set " + options.uv_set +
                              (set == 0 ? " (texture coordinates)" : " (lightmap UVs)"));
     return from_uv_set(scene, options, set);
   }
   if (options.uv_set != "auto")
-    throw InputError(scene.source, "option uv_set", "'" + options.uv_set + "' is not one of auto, 0, 1");
+    throw InputError(scene.source, "--uv-set", "'" + options.uv_set + "' is not one of auto, 0, 1");
   size_t missing = 0, present = 0;
   std::string first_missing;
   for (const SceneObject& o : scene.objects) {

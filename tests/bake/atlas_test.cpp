@@ -8,6 +8,8 @@
 #include <set>
 #include <tuple>
 
+#include <tbb/task_arena.h>
+
 #include "bake/lightmap_atlas.h"
 #include "core/error.h"
 #include "geometry/primitives.h"
@@ -306,9 +308,17 @@ TEST(Atlas, ZeroAreaTrianglesAreLeftOutWithOneWarning) {
 }
 
 TEST(Atlas, IsDeterministic) {
-  const Scene s = scene_of({sphere(), box(), double_helix_ramp()});
+  const Scene s = scene_of({sphere(), box(), double_helix_ramp(), make_sphere({3, 0, 0}, 0.5f, 20, 10)});
   Warnings w;
-  const LightmapAtlas a = build_atlas(s, by_resolution(512), w), b = build_atlas(s, by_resolution(512), w);
+  // The same atlas and texels on one thread as on all of them.
+  LightmapAtlas a;
+  std::vector<LightmapTexel> ta;
+  tbb::task_arena(1).execute([&] {
+    a = build_atlas(s, by_resolution(512), w);
+    ta = rasterize_atlas(s, a);
+  });
+  const LightmapAtlas b = build_atlas(s, by_resolution(512), w);
+  const std::vector<LightmapTexel> tb = rasterize_atlas(s, b);
   EXPECT_EQ(a.chart_count, b.chart_count);
   EXPECT_EQ(a.texels_per_unit, b.texels_per_unit);
   for (size_t o = 0; o < s.objects.size(); ++o)
@@ -316,6 +326,16 @@ TEST(Atlas, IsDeterministic) {
       EXPECT_EQ(a.corner_uvs[o][i].x, b.corner_uvs[o][i].x);
       EXPECT_EQ(a.corner_uvs[o][i].y, b.corner_uvs[o][i].y);
     }
+  ASSERT_EQ(ta.size(), tb.size());
+  for (size_t i = 0; i < ta.size(); ++i) {
+    EXPECT_EQ(ta[i].x, tb[i].x);
+    EXPECT_EQ(ta[i].y, tb[i].y);
+    EXPECT_EQ(ta[i].object, tb[i].object);
+    EXPECT_EQ(ta[i].triangle, tb[i].triangle);
+    EXPECT_EQ(ta[i].b1, tb[i].b1);
+    EXPECT_EQ(ta[i].b2, tb[i].b2);
+    EXPECT_EQ(ta[i].centre_covered, tb[i].centre_covered);
+  }
 }
 
 TEST(Atlas, RasterizeCoversEveryCentreOnceAndMarksEdges) {
