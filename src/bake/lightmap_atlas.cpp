@@ -43,9 +43,11 @@ uint32_t count_islands(const TriangleMesh& m) {
   return islands;
 }
 
-LightmapAtlas from_uv_set(const Scene& scene, const AtlasOptions& options, int set) {
+LightmapAtlas from_uv_set(const Scene& scene, const AtlasOptions& options, int set, Warnings& warnings) {
   LightmapAtlas atlas;
   double world = 0, uv = 0;
+  size_t outside = 0;
+  std::string first_outside;
   atlas.corner_uvs.resize(scene.objects.size());
   for (size_t o = 0; o < scene.objects.size(); ++o) {
     const TriangleMesh& m = scene.objects[o].mesh;
@@ -57,9 +59,18 @@ LightmapAtlas from_uv_set(const Scene& scene, const AtlasOptions& options, int s
     for (size_t t = 0; t < m.triangle_count(); ++t) {
       world += m.triangle_area(t);
       uv += uv_area(corners[3 * t], corners[3 * t + 1], corners[3 * t + 2]);
+      bool inside = true;
+      for (int k = 0; k < 3; ++k) {
+        const Vec2 c = corners[3 * t + k];
+        inside = inside && c.x >= 0 && c.x <= 1 && c.y >= 0 && c.y <= 1;
+      }
+      if (!inside && outside++ == 0)
+        first_outside = "object '" + scene.objects[o].name + "' triangle " + std::to_string(t);
     }
     atlas.chart_count += count_islands(m);
   }
+  if (outside > 0)
+    warnings.add("triangles with UVs outside [0,1], cut off by the lightmap atlas", first_outside, outside);
   int resolution = options.resolution;
   if (resolution == 0) {
     if (!(uv > 0) || !(world > 0))
@@ -133,7 +144,7 @@ LightmapAtlas build_atlas(const Scene& scene, const AtlasOptions& options, Warni
         throw InputError(scene.source, "--uv-set",
                          "object '" + o.name + "' has no UV set " + options.uv_set +
                              (set == 0 ? " (texture coordinates)" : " (lightmap UVs)"));
-    return from_uv_set(scene, options, set);
+    return from_uv_set(scene, options, set, warnings);
   }
   if (options.uv_set != "auto")
     throw InputError(scene.source, "--uv-set", "'" + options.uv_set + "' is not one of auto, 0, 1");
@@ -147,7 +158,7 @@ LightmapAtlas build_atlas(const Scene& scene, const AtlasOptions& options, Warni
       if (missing++ == 0) first_missing = o.name;
     }
   }
-  if (missing == 0 && present > 0) return from_uv_set(scene, options, 1);
+  if (missing == 0 && present > 0) return from_uv_set(scene, options, 1, warnings);
   if (present > 0)
     warnings.add("objects without lightmap UVs, so charts were generated for the whole scene", first_missing, missing);
   return generate(scene, options, warnings);

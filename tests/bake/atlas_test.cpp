@@ -266,6 +266,18 @@ TEST(Atlas, UvSetsAreUsedVerbatim) {
   }
 }
 
+TEST(Atlas, UvsOutsideTheAtlasAreWarnedAbout) {
+  TriangleMesh m = box();
+  m.uvs[0] = {1.5f, 0.5f};
+  const Scene s = scene_of({m});
+  AtlasOptions o = by_density(10);
+  o.uv_set = "0";
+  Warnings w;
+  build_atlas(s, o, w);
+  ASSERT_EQ(w.summary().size(), 1u);
+  EXPECT_NE(w.summary()[0].find("outside [0,1]"), std::string::npos);
+}
+
 TEST(Atlas, AutoGeneratesWhenSomeObjectLacksLightmapUvs) {
   TriangleMesh with = box();
   with.lightmap_uvs = with.uvs;
