@@ -3,14 +3,14 @@
 // flattening folds over itself, and turn it to a small bounding rectangle.
 #include "bake/atlas_charts.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <array>
 #include <bit>
 #include <cmath>
 #include <numeric>
-
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include "core/frame.h"
 
@@ -159,8 +159,10 @@ class OverlapGrid {
   void visit(uint32_t t, F&& f) {
     const Vec2* p = &uvs_[3 * t];
     const auto cell = [&](float x) { return std::clamp(static_cast<int>(x * scale_), 0, n_ - 1); };
-    const int x0 = cell(std::min({p[0].x, p[1].x, p[2].x}) - lo_.x), x1 = cell(std::max({p[0].x, p[1].x, p[2].x}) - lo_.x);
-    const int y0 = cell(std::min({p[0].y, p[1].y, p[2].y}) - lo_.y), y1 = cell(std::max({p[0].y, p[1].y, p[2].y}) - lo_.y);
+    const int x0 = cell(std::min({p[0].x, p[1].x, p[2].x}) - lo_.x),
+              x1 = cell(std::max({p[0].x, p[1].x, p[2].x}) - lo_.x);
+    const int y0 = cell(std::min({p[0].y, p[1].y, p[2].y}) - lo_.y),
+              y1 = cell(std::max({p[0].y, p[1].y, p[2].y}) - lo_.y);
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x)
         if (f(cells_[static_cast<size_t>(y) * n_ + x])) return;

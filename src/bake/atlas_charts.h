@@ -36,9 +36,9 @@ struct ChartPlacement {
 // texels so that the chart lies strictly inside it.
 int chart_box_size(float extent, float texels_per_unit);
 
-// Shelf packing of the charts' boxes into a square of `resolution` texels, `padding` texels between
-// boxes and along the border. `order` is the charts sorted tallest first (see packing_order).
-// Returns false (placements unspecified) when they do not fit.
+// First-fit shelf packing of the charts' boxes into a square of `resolution` texels, `padding`
+// texels between boxes and along the border. `order` is the charts sorted tallest first (see
+// packing_order). Returns false (placements unspecified) when they do not fit.
 bool pack_charts(const std::vector<Chart>& charts, const std::vector<uint32_t>& order, float texels_per_unit,
                  int resolution, int padding, std::vector<ChartPlacement>& placements);
 std::vector<uint32_t> packing_order(const std::vector<Chart>& charts);

@@ -29,24 +29,60 @@ std::vector<uint32_t> packing_order(const std::vector<Chart>& charts) {
   return order;
 }
 
+namespace {
+
+// The shelves' free widths in a max segment tree, to find the first shelf with room in O(log n).
+class ShelfTree {
+ public:
+  explicit ShelfTree(int64_t capacity) {
+    while (static_cast<int64_t>(leaves_) < capacity) leaves_ *= 2;
+    free_.assign(2 * leaves_, -1);
+  }
+  // The first shelf with at least `need` free texels, or -1.
+  int64_t first_with(int64_t need) const {
+    if (free_[1] < need) return -1;
+    size_t i = 1;
+    while (i < leaves_) i = free_[2 * i] >= need ? 2 * i : 2 * i + 1;
+    return static_cast<int64_t>(i - leaves_);
+  }
+  void set(int64_t shelf, int64_t free) {
+    size_t i = leaves_ + shelf;
+    free_[i] = free;
+    for (i /= 2; i >= 1; i /= 2) free_[i] = std::max(free_[2 * i], free_[2 * i + 1]);
+  }
+
+ private:
+  size_t leaves_ = 1;
+  std::vector<int64_t> free_;
+};
+
+}  // namespace
+
+// First-fit decreasing height: boxes, tallest first, go on the first shelf with room for them (every
+// open shelf is at least as tall), else on a new shelf below the last.
 bool pack_charts(const std::vector<Chart>& charts, const std::vector<uint32_t>& order, float texels_per_unit,
                  int resolution, int padding, std::vector<ChartPlacement>& placements) {
   placements.resize(charts.size());
   const int64_t r = resolution, p = padding;
-  int64_t x = p, y = p, shelf = 0;
+  ShelfTree tree(r / (1 + p) + 1);
+  std::vector<int64_t> shelf_y, shelf_x;
+  int64_t next_y = p;  // where a new shelf would start
   for (uint32_t i : order) {
     const int64_t w = chart_box_size(charts[i].width, texels_per_unit);
     const int64_t h = chart_box_size(charts[i].height, texels_per_unit);
     if (w + 2 * p > r || h + 2 * p > r) return false;
-    if (x + w + p > r) {  // next shelf
-      y += shelf + p;
-      x = p;
-      shelf = 0;
+    int64_t shelf = tree.first_with(w + p);
+    if (shelf < 0) {
+      if (next_y + h + p > r) return false;
+      shelf = static_cast<int64_t>(shelf_y.size());
+      shelf_y.push_back(next_y);
+      shelf_x.push_back(p);
+      next_y += h + p;
     }
-    if (y + h + p > r) return false;
-    placements[i] = {static_cast<int>(x), static_cast<int>(y), static_cast<int>(w), static_cast<int>(h)};
-    x += w + p;
-    shelf = std::max(shelf, h);
+    placements[i] = {static_cast<int>(shelf_x[shelf]), static_cast<int>(shelf_y[shelf]), static_cast<int>(w),
+                     static_cast<int>(h)};
+    shelf_x[shelf] += w + p;
+    tree.set(shelf, r - shelf_x[shelf]);
   }
   return true;
 }
@@ -56,11 +92,12 @@ float fit_density(const std::vector<Chart>& charts, int resolution, int padding,
   const std::vector<uint32_t> order = packing_order(charts);
   if (!pack_charts(charts, order, 0, resolution, padding, placements))
     throw InputError(source, "--resolution",
-                     std::to_string(charts.size()) + " charts do not fit in " + std::to_string(resolution) + "^2 texels with padding " +
-                         std::to_string(padding) + "; raise the resolution");
+                     std::to_string(charts.size()) + " charts do not fit in " + std::to_string(resolution) +
+                         "^2 texels with padding " + std::to_string(padding) + "; raise the resolution");
   // Above `hi` the boxes alone would cover more than the atlas.
   double area = 0, widest = 0;
-  for (const Chart& c : charts) area += static_cast<double>(c.width) * c.height, widest = std::max<double>(widest, c.width);
+  for (const Chart& c : charts)
+    area += static_cast<double>(c.width) * c.height, widest = std::max<double>(widest, c.width);
   double lo = 0, hi = resolution / std::max(std::sqrt(area), 1e-30);
   if (widest > 0) hi = std::min(hi, resolution / widest);
   hi *= 1.0001;

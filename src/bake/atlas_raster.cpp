@@ -1,13 +1,13 @@
 // Conservative rasterisation of an atlas: which texels stand for which surface points. Bands of rows
 // are swept top to bottom with the triangles that span them, so texels come out in row-major order
 // without a per-texel buffer for the whole atlas.
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
-
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include "bake/lightmap_atlas.h"
 
@@ -81,7 +81,9 @@ Candidate evaluate(const RasterTriangle& t, int x, int y) {
   }
   return {{static_cast<uint32_t>(x), static_cast<uint32_t>(y), t.object, t.triangle, static_cast<float>(b1),
            static_cast<float>(b2), covered},
-          d2, t.order, y};
+          d2,
+          t.order,
+          y};
 }
 
 // Covering beats not covering; then the nearer; then the lower (object, triangle).

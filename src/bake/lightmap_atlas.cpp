@@ -77,8 +77,9 @@ LightmapAtlas from_uv_set(const Scene& scene, const AtlasOptions& options, int s
       throw InputError(scene.source, "--uv-set", "UV set " + std::to_string(set) + " covers no area");
     const double r = std::ceil(options.texels_per_unit * std::sqrt(world / uv));
     if (r > atlas::kMaxResolution)
-      throw InputError(scene.source, "--texels-per-unit",
-                       "the atlas would exceed " + std::to_string(atlas::kMaxResolution) + "^2 texels; lower the density");
+      throw InputError(
+          scene.source, "--texels-per-unit",
+          "the atlas would exceed " + std::to_string(atlas::kMaxResolution) + "^2 texels; lower the density");
     resolution = std::max(1, static_cast<int>(r));
   }
   atlas.width = atlas.height = resolution;
@@ -89,8 +90,7 @@ LightmapAtlas from_uv_set(const Scene& scene, const AtlasOptions& options, int s
 LightmapAtlas generate(const Scene& scene, const AtlasOptions& options, Warnings& warnings) {
   size_t zero_area = 0;
   const std::vector<atlas::Chart> charts = atlas::make_charts(scene, zero_area);
-  if (zero_area > 0)
-    warnings.add("zero-area triangles left out of the lightmap atlas", scene.source, zero_area);
+  if (zero_area > 0) warnings.add("zero-area triangles left out of the lightmap atlas", scene.source, zero_area);
   LightmapAtlas out;
   out.generated = true;
   out.chart_count = static_cast<uint32_t>(charts.size());
@@ -107,7 +107,8 @@ LightmapAtlas generate(const Scene& scene, const AtlasOptions& options, Warnings
   out.width = out.height = r;
   out.texels_per_unit = s;
   out.corner_uvs.resize(scene.objects.size());
-  for (size_t o = 0; o < scene.objects.size(); ++o) out.corner_uvs[o].assign(scene.objects[o].mesh.indices.size(), Vec2(0, 0));
+  for (size_t o = 0; o < scene.objects.size(); ++o)
+    out.corner_uvs[o].assign(scene.objects[o].mesh.indices.size(), Vec2(0, 0));
   for (size_t i = 0; i < charts.size(); ++i) {
     const atlas::Chart& c = charts[i];
     const atlas::ChartPlacement& p = placements[i];

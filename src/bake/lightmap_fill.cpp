@@ -6,8 +6,8 @@
 
 namespace obscura {
 
-void fill_and_dilate(std::vector<std::vector<float>*> channels, std::vector<TexelState>& state, int width,
-                     int height, int padding) {
+void fill_and_dilate(std::vector<std::vector<float>*> channels, std::vector<TexelState>& state, int width, int height,
+                     int padding) {
   if (width <= 0 || height <= 0) return;
   const size_t n = static_cast<size_t>(width) * height;
   const auto for_neighbours = [&](size_t i, auto&& f) {

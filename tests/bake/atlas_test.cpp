@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <tbb/task_arena.h>
 
 #include <array>
 #include <chrono>
@@ -7,8 +8,6 @@
 #include <numeric>
 #include <set>
 #include <tuple>
-
-#include <tbb/task_arena.h>
 
 #include "bake/lightmap_atlas.h"
 #include "core/error.h"
@@ -21,7 +20,8 @@ Scene scene_of(std::vector<TriangleMesh> meshes) {
   Scene s;
   s.source = "test:atlas";
   s.add_material(Material{});
-  for (size_t i = 0; i < meshes.size(); ++i) s.objects.push_back({"object" + std::to_string(i), std::move(meshes[i]), 0});
+  for (size_t i = 0; i < meshes.size(); ++i)
+    s.objects.push_back({"object" + std::to_string(i), std::move(meshes[i]), 0});
   return s;
 }
 
@@ -82,9 +82,11 @@ std::vector<std::pair<int, int>> chart_texels(const Scene& scene, const Lightmap
   LightmapAtlas only = atlas;
   for (size_t o = 0; o < ids.size(); ++o)
     for (size_t t = 0; t < ids[o].size(); ++t)
-      if (ids[o][t] != chart) only.corner_uvs[o][3 * t] = only.corner_uvs[o][3 * t + 1] = only.corner_uvs[o][3 * t + 2] = {0, 0};
+      if (ids[o][t] != chart)
+        only.corner_uvs[o][3 * t] = only.corner_uvs[o][3 * t + 1] = only.corner_uvs[o][3 * t + 2] = {0, 0};
   std::vector<std::pair<int, int>> texels;
-  for (const LightmapTexel& t : rasterize_atlas(scene, only)) texels.push_back({static_cast<int>(t.x), static_cast<int>(t.y)});
+  for (const LightmapTexel& t : rasterize_atlas(scene, only))
+    texels.push_back({static_cast<int>(t.x), static_cast<int>(t.y)});
   return texels;
 }
 
@@ -95,7 +97,8 @@ std::vector<int> centre_cover_counts(const Scene& scene, const LightmapAtlas& at
   for (size_t o = 0; o < scene.objects.size(); ++o)
     for (size_t t = 0; t < scene.objects[o].mesh.triangle_count(); ++t) {
       std::array<std::array<double, 2>, 3> p;
-      for (int k = 0; k < 3; ++k) p[k] = {atlas.corner_uvs[o][3 * t + k].x * double(w), (1 - atlas.corner_uvs[o][3 * t + k].y) * double(h)};
+      for (int k = 0; k < 3; ++k)
+        p[k] = {atlas.corner_uvs[o][3 * t + k].x * double(w), (1 - atlas.corner_uvs[o][3 * t + k].y) * double(h)};
       const auto edge = [](std::array<double, 2> a, std::array<double, 2> b, double x, double y) {
         return (b[0] - a[0]) * (y - a[1]) - (b[1] - a[1]) * (x - a[0]);
       };
@@ -205,8 +208,8 @@ TEST(Atlas, UvAreaFollowsWorldArea) {
     const LightmapAtlas a = build_atlas(s, by_density(40), w);
     EXPECT_FLOAT_EQ(a.texels_per_unit, 40);
     for (size_t t = 0; t < mesh.triangle_count(); ++t) {
-      const double texels = uv_area(a.corner_uvs[0][3 * t], a.corner_uvs[0][3 * t + 1], a.corner_uvs[0][3 * t + 2]) *
-                            a.width * a.height;
+      const double texels =
+          uv_area(a.corner_uvs[0][3 * t], a.corner_uvs[0][3 * t + 1], a.corner_uvs[0][3 * t + 2]) * a.width * a.height;
       const double ratio = texels / (mesh.triangle_area(t) * 40.0 * 40.0);
       EXPECT_GE(ratio, cos_cone - 1e-3) << "triangle " << t;
       EXPECT_LE(ratio, 1 + 1e-3) << "triangle " << t;
@@ -309,8 +312,9 @@ TEST(Atlas, BadOptionsAreInputErrors) {
 TEST(Atlas, ZeroAreaTrianglesAreLeftOutWithOneWarning) {
   TriangleMesh m = box();
   m.positions.push_back({5, 5, 5});
-  for (int i = 0; i < 3; ++i) m.indices.insert(m.indices.end(), {0, 1, static_cast<uint32_t>(m.positions.size() - 1)}),
-                                m.indices.insert(m.indices.end(), {0, 0, 0});
+  for (int i = 0; i < 3; ++i)
+    m.indices.insert(m.indices.end(), {0, 1, static_cast<uint32_t>(m.positions.size() - 1)}),
+        m.indices.insert(m.indices.end(), {0, 0, 0});
   Warnings w;
   const LightmapAtlas a = build_atlas(scene_of({m}), by_resolution(64), w);
   EXPECT_EQ(w.summary().size(), 1u);
@@ -392,8 +396,10 @@ TEST(Atlas, RasterizeCoversEveryCentreOnceAndMarksEdges) {
 
 // Area of the part of texel (x, y) inside the triangle (texel units), by clipping the square.
 double overlap_area(const std::array<std::array<double, 2>, 3>& tri, int x, int y) {
-  std::vector<std::array<double, 2>> poly = {{double(x), double(y)}, {x + 1.0, double(y)}, {x + 1.0, y + 1.0}, {double(x), y + 1.0}};
-  const double orientation = (tri[1][0] - tri[0][0]) * (tri[2][1] - tri[0][1]) - (tri[1][1] - tri[0][1]) * (tri[2][0] - tri[0][0]);
+  std::vector<std::array<double, 2>> poly = {
+      {double(x), double(y)}, {x + 1.0, double(y)}, {x + 1.0, y + 1.0}, {double(x), y + 1.0}};
+  const double orientation =
+      (tri[1][0] - tri[0][0]) * (tri[2][1] - tri[0][1]) - (tri[1][1] - tri[0][1]) * (tri[2][0] - tri[0][0]);
   for (int k = 0; k < 3; ++k) {
     const auto a = tri[k], b = tri[(k + 1) % 3];
     const auto side = [&](std::array<double, 2> p) {
