@@ -19,6 +19,11 @@ struct P2 {
 };
 double cross(P2 a, P2 b, P2 c) { return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x); }
 
+// The texel index of coordinate v clamped to [-1, n] first, so uvs far outside the atlas stay
+// integers.
+int texel_floor(double v, int n) { return static_cast<int>(std::floor(std::clamp(v, -1.0, static_cast<double>(n)))); }
+int texel_ceil(double v, int n) { return static_cast<int>(std::ceil(std::clamp(v, -1.0, static_cast<double>(n)))); }
+
 // Closest point to `c` on segment a-b: the parameter along it and the squared distance.
 void closest_on_segment(P2 a, P2 b, P2 c, double& t, double& d2) {
   const double ex = b.x - a.x, ey = b.y - a.y, l2 = ex * ex + ey * ey;
@@ -51,8 +56,8 @@ bool row_span(const RasterTriangle& t, int y, int width, int& x0, int& x1) {
       }
   }
   if (!(lo < hi)) return false;
-  x0 = std::max(0, static_cast<int>(std::floor(lo)));
-  x1 = std::min(width - 1, static_cast<int>(std::ceil(hi)) - 1);
+  x0 = std::max(0, texel_floor(lo, width));
+  x1 = std::min(width - 1, texel_ceil(hi, width) - 1);
   return x0 <= x1;
 }
 
@@ -109,8 +114,8 @@ std::vector<LightmapTexel> rasterize_atlas(const Scene& scene, const LightmapAtl
       r.area2 = cross(r.p[0], r.p[1], r.p[2]);
       if (!(std::fabs(r.area2) > 1e-12) || !std::isfinite(r.area2)) continue;
       const double y_lo = std::min({r.p[0].y, r.p[1].y, r.p[2].y}), y_hi = std::max({r.p[0].y, r.p[1].y, r.p[2].y});
-      r.y0 = std::max(0, static_cast<int>(std::floor(y_lo)));
-      r.y1 = std::min(h - 1, static_cast<int>(std::ceil(y_hi)) - 1);
+      r.y0 = std::max(0, texel_floor(y_lo, h));
+      r.y1 = std::min(h - 1, texel_ceil(y_hi, h) - 1);
       if (r.y0 > r.y1) continue;
       r.object = static_cast<uint32_t>(o);
       r.triangle = static_cast<uint32_t>(t);

@@ -449,6 +449,21 @@ TEST(Atlas, RasterizeIsConservative) {
   EXPECT_LT(covered.size(), got.size());
 }
 
+TEST(Atlas, RasterizeClipsUvsOutsideTheAtlas) {
+  TriangleMesh m = make_quad({0, 0, 0}, {1, 0, 0}, {0, 1, 0});
+  m.uvs = {{-1e9f, 0.5f}, {0.5f, -3.0f}, {1e9f, 1e9f}, {0.5f, 0.5f}};
+  const Scene s = scene_of({m});
+  LightmapAtlas a;
+  a.width = a.height = 8;
+  a.corner_uvs = {{m.uvs[0], m.uvs[1], m.uvs[2], m.uvs[0], m.uvs[2], m.uvs[3]}};
+  const std::vector<LightmapTexel> texels = rasterize_atlas(s, a);
+  EXPECT_FALSE(texels.empty());
+  for (const LightmapTexel& t : texels) {
+    EXPECT_LT(t.x, 8u);
+    EXPECT_LT(t.y, 8u);
+  }
+}
+
 TEST(Atlas, FillReplacesInvalidTexelsFromValidNeighbours) {
   const int w = 7, h = 7;
   std::vector<float> r(w * h, -1), g(w * h, -1);
