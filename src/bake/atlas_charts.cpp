@@ -318,10 +318,6 @@ struct ObjectCharts {
   }
 };
 
-}  // namespace
-
-namespace {
-
 // The charts of one object, in flood-fill seed order.
 std::vector<Chart> object_charts(const TriangleMesh& mesh, uint32_t object, size_t& zero_area) {
   const float cos_cone = static_cast<float>(std::cos(kChartConeDegrees * kPi / 180));
