@@ -39,12 +39,14 @@ Vec3 point_on(const TriangleMesh& mesh, size_t t, float b1, float b2) {
 
 void add_vertices(const Scene& scene, BakeElements& out) {
   size_t total = 0;
-  for (const SceneObject& o : scene.objects) total += o.mesh.positions.size();
+  for (size_t obj = 0; obj < scene.objects.size(); ++obj)
+    if (out.baked_object[obj]) total += scene.objects[obj].mesh.positions.size();
   if (total > kMaxElements) throw InputError(scene.source, "", "too many vertices to bake (" + std::to_string(total) + ")");
   out.elements.reserve(total);
   for (uint32_t obj = 0; obj < scene.objects.size(); ++obj) {
     const TriangleMesh& mesh = scene.objects[obj].mesh;
     out.first_of_object.push_back(out.elements.size());
+    if (!out.baked_object[obj]) continue;
     const std::vector<Vec3> normals = vertex_normals(mesh);
     std::vector<uint32_t> some_triangle(mesh.positions.size(), 0);
     std::vector<Vec3> ring_centroid(mesh.positions.size(), Vec3{0, 0, 0});
@@ -80,6 +82,7 @@ void add_patches(const Scene& scene, float patch_size, BakeElements& out) {
   for (uint32_t obj = 0; obj < scene.objects.size(); ++obj) {
     const TriangleMesh& mesh = scene.objects[obj].mesh;
     auto& levels = out.subdivision[obj];
+    if (!out.baked_object[obj]) continue;
     levels.resize(mesh.triangle_count());
     for (size_t t = 0; t < mesh.triangle_count(); ++t) {
       const Vec3 a = mesh.positions[mesh.indices[3 * t]], b = mesh.positions[mesh.indices[3 * t + 1]],
@@ -97,8 +100,9 @@ void add_patches(const Scene& scene, float patch_size, BakeElements& out) {
   for (uint32_t obj = 0; obj < scene.objects.size(); ++obj) {
     const TriangleMesh& mesh = scene.objects[obj].mesh;
     out.first_of_object.push_back(out.elements.size());
-    const std::vector<Vec3> normals = mesh.normals.empty() ? std::vector<Vec3>{} : vertex_normals(mesh);
     out.first_patch.emplace_back();
+    if (!out.baked_object[obj]) continue;
+    const std::vector<Vec3> normals = mesh.normals.empty() ? std::vector<Vec3>{} : vertex_normals(mesh);
     for (size_t t = 0; t < mesh.triangle_count(); ++t) {
       const uint32_t n = out.subdivision[obj][t];
       out.first_patch.back().push_back(out.elements.size());
@@ -132,8 +136,22 @@ void add_patches(const Scene& scene, float patch_size, BakeElements& out) {
 }
 
 void add_texels(const Scene& scene, const BakeSettings& settings, Warnings& warnings, BakeElements& out) {
-  out.atlas = build_atlas(scene, settings.atlas, warnings);
-  out.texels = rasterize_atlas(scene, out.atlas);
+  // The atlas holds the baked objects only: lay it out for a scene of just those, then map the
+  // object indices back.
+  Scene selected;
+  selected.source = scene.source;
+  std::vector<uint32_t> original;
+  for (uint32_t obj = 0; obj < scene.objects.size(); ++obj) {
+    if (!out.baked_object[obj]) continue;
+    selected.objects.push_back(scene.objects[obj]);
+    original.push_back(obj);
+  }
+  LightmapAtlas atlas = build_atlas(selected, settings.atlas, warnings);
+  out.texels = rasterize_atlas(selected, atlas);
+  for (LightmapTexel& t : out.texels) t.object = original[t.object];
+  out.atlas = atlas;
+  out.atlas.corner_uvs.assign(scene.objects.size(), {});
+  for (size_t k = 0; k < original.size(); ++k) out.atlas.corner_uvs[original[k]] = std::move(atlas.corner_uvs[k]);
   out.elements.reserve(out.texels.size());
   std::vector<std::vector<Vec3>> normals(scene.objects.size());
   for (uint32_t obj = 0; obj < scene.objects.size(); ++obj)
@@ -185,6 +203,18 @@ std::vector<Vec3> vertex_normals(const TriangleMesh& mesh) {
 BakeElements make_bake_elements(const Scene& scene, const BakeSettings& settings, Warnings& warnings) {
   BakeElements out;
   out.target = settings.target;
+  out.baked_object.assign(scene.objects.size(), settings.objects.empty() ? 1 : 0);
+  for (const std::string& name : settings.objects) {
+    bool found = false;
+    for (size_t obj = 0; obj < scene.objects.size(); ++obj) {
+      if (scene.objects[obj].name == name) out.baked_object[obj] = 1, found = true;
+    }
+    if (!found) {
+      std::string names;
+      for (const SceneObject& o : scene.objects) names += (names.empty() ? "" : ", ") + o.name;
+      throw InputError(scene.source, "--objects", "no object named '" + name + "' (the scene has: " + names + ")");
+    }
+  }
   switch (settings.target) {
     case BakeTarget::Vertex: add_vertices(scene, out); break;
     case BakeTarget::Patch:

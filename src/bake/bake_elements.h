@@ -37,6 +37,7 @@ struct BakeElements {
   // Vertex target: element index of each object's first vertex (elements follow mesh vertices).
   // Patch target: element index of each object's first patch; patches of a triangle are contiguous.
   std::vector<size_t> first_of_object;
+  std::vector<uint8_t> baked_object;  // per object: 1 when it is baked (settings.objects), else 0
   // Patch target: per object and triangle, the subdivision n (n * n patches per triangle).
   std::vector<std::vector<uint32_t>> subdivision;
   std::vector<std::vector<size_t>> first_patch;  // per object and triangle: its first patch's index
@@ -51,7 +52,8 @@ struct BakeElements {
 // split and shared ones are smooth. Vertices no triangle uses get a zero normal.
 std::vector<Vec3> vertex_normals(const TriangleMesh& mesh);
 
-// Builds the elements of `settings.target`. `patch_size` must already be resolved (> 0) for
+// Builds the elements of `settings.target` for the objects named in `settings.objects` (all when
+// empty; an unknown name is an InputError listing the scene's objects). `patch_size` must already be resolved (> 0) for
 // patches. Throws InputError when the element count would exceed what memory allows.
 BakeElements make_bake_elements(const Scene& scene, const BakeSettings& settings, Warnings& warnings);
 

@@ -60,7 +60,7 @@ Image render_bake_preview(const RayScene& scene, const Camera& camera, uint32_t 
   constexpr int kSamples = 4;
   const auto shade = [&](const Ray& ray) -> Rgb {
     Hit hit;
-    if (!scene.intersect(ray, &hit)) return Rgb(0.0f);
+    if (!scene.intersect(ray, &hit) || !elements.baked_object[hit.object]) return Rgb(0.0f);
     if (elements.target != BakeTarget::Atlas)
       return baked_value_at(elements, values, scene.scene(), hit.object, hit.triangle, hit.b1, hit.b2);
     if (!lightmap) return Rgb(0.0f);

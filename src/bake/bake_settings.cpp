@@ -24,6 +24,7 @@ const char* bake_target_name(BakeTarget target) {
 
 nlohmann::json to_json(const BakeSettings& s) {
   nlohmann::json j = {{"target", bake_target_name(s.target)}, {"rays", s.rays}, {"ao", s.ao}};
+  if (!s.objects.empty()) j["objects"] = s.objects;
   if (s.target == BakeTarget::Patch) j["patch_size"] = s.patch_size;
   if (s.target == BakeTarget::Atlas) {
     j["texels_per_unit"] = s.atlas.texels_per_unit;

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "bake/lightmap_atlas.h"
 
@@ -23,6 +24,7 @@ struct BakeSettings {
   float patch_size = 0;      // largest patch edge in world units; 0: 1/32 of the scene's largest extent
   bool ao = false;           // also a single-channel ambient occlusion (step rho, no colour, dmax)
   AtlasOptions atlas;        // atlas target only
+  std::vector<std::string> objects;  // names of the objects to bake (all others still occlude); empty: all
   uint32_t invalid_probe_rays = 16;  // atlas: rays per texel that decide whether it starts inside geometry
 };
 

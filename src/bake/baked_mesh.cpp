@@ -69,6 +69,7 @@ std::vector<BakedMesh> baked_meshes(const Scene& scene, const BakeElements& elem
   std::vector<BakedMesh> meshes;
   for (size_t obj = 0; obj < scene.objects.size(); ++obj) {
     const SceneObject& object = scene.objects[obj];
+    if (!elements.baked_object[obj]) continue;  // not baked: nothing to carry
     BakedMesh out;
     out.name = object.name;
     out.material = object.material;

@@ -33,6 +33,7 @@ struct BakeOptions {
   std::optional<int> resolution;
   int padding = 2;
   std::string uv_set = "auto";
+  std::vector<std::string> objects;
   bool ao = false;
   int png_depth = 8;
   std::string preview, stats_json, checkpoint;
@@ -80,6 +81,7 @@ int run_bake_command(const BakeOptions& o) {
   bake.target = parse_bake_target(o.target, "--target");
   bake.rays = o.rays;
   bake.ao = o.ao;
+  bake.objects = o.objects;
   bake.atlas.padding = o.padding;
   bake.atlas.uv_set = o.uv_set;
   if (o.texels_per_unit && o.resolution)
@@ -235,6 +237,8 @@ Command add_bake_command(CLI::App& app) {
   c->add_option("--padding", o->padding, "Texels between charts, dilated into after the bake (default 2)");
   c->add_option("--uv-set", o->uv_set, "Lightmap UVs: auto (default: the meshes' second UV set, else generated), 0, 1")
       ->check(CLI::IsMember({"auto", "0", "1"}));
+  c->add_option("--objects", o->objects, "Bake only these objects (names, comma-separated); the rest still occlude")
+      ->delimiter(',');
   c->add_flag("--ao", o->ao, "Also bake ambient occlusion (step rho, no colour, distance dmax)");
   c->add_option("--png-depth", o->png_depth, "PNG lightmaps: 8 (sRGB, default) or 16 (linear)");
   c->add_option("--preview", o->preview, "Render the baked result from the scene camera to this PNG");

@@ -78,6 +78,7 @@ void expect_plane_closed_form(const std::string& target, const std::string& samp
   settings.target = parse_bake_target(target, "test");
   settings.rays = 2048;
   settings.patch_size = 0.2f;
+  settings.objects = {"floor"};  // the plane above only occludes
   ObscuranceSettings obscurance;
   obscurance.dmax = dmax;
   obscurance.average_reflectivity = rave;
@@ -86,7 +87,7 @@ void expect_plane_closed_form(const std::string& target, const std::string& samp
   const Baked b = bake(scene, settings, obscurance, render);
   size_t checked = 0;
   for (size_t i = 0; i < b.elements.elements.size(); ++i) {
-    if (b.elements.elements[i].object != 1) continue;  // the floor only
+    ASSERT_EQ(b.elements.elements[i].object, 1u) << "only the floor is baked";
     for (int ch = 0; ch < 3; ++ch) {
       const double exact = testing::plane_obscurance("sqrt", h, dmax, plane_r[ch], rave[ch]);
       const double se = b.values.std_error[i][ch];
@@ -167,7 +168,7 @@ TEST(Bake, ResumeAfterInterruptionEqualsUninterrupted) {
   BakeSettings settings;
   settings.target = BakeTarget::Patch;
   settings.rays = 8;
-  settings.patch_size = 0.01f;  // ~250k patches: many waves of chunks
+  settings.patch_size = 0.007f;  // ~160k patches: many waves of chunks
   settings.ao = true;
   ObscuranceSettings obscurance;
   RenderSettings render;

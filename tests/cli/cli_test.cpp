@@ -11,25 +11,14 @@
 #include <string>
 
 #include "image/image_io.h"
+#include "support/command.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int exit_code;
-  std::string output;  // stdout and stderr together
-};
-
-Result run(const std::string& args) {
-  const std::string command = std::string(OBSCURA_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  while (size_t n = fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using Result = obscura::testing::CommandResult;
+Result run(const std::string& args) { return obscura::testing::run_obscura(args); }
 
 class Cli : public ::testing::Test {
  protected:
