@@ -3,6 +3,11 @@
 // reports directly must give the same W as the estimator, or the probe fails.
 //
 //   obscura_ray_probe SCENE [--width 800 --height 600 --rays 5 --dmax D --threads T --repeat R]
+//                           [--bake vertex|atlas [--resolution N]]
+//
+// With --bake the points are the bake's elements instead of the camera's first hits (vertices, or
+// the texels of an atlas of N x N), and one more row times the whole bake job (run_bake: chunks,
+// the value store, the validity probe of atlas texels) on the same elements.
 //
 // Prints one markdown table row per method: rays, seconds, Mrays/s, ratio to the best Embree
 // method, and the W difference (must be 0 up to float summation order).
@@ -21,6 +26,9 @@
 
 #include "accel/embree_device.h"
 #include "accel/ray_scene.h"
+#include "bake/bake_elements.h"
+#include "bake/bake_job.h"
+#include "bake/baker.h"
 #include "core/frame.h"
 #include "obscurance/estimator.h"
 #include "render/pinhole_camera.h"
@@ -40,6 +48,8 @@ struct Options {
   std::string scene;
   uint32_t width = 800, height = 600, rays = 5, threads = 0, repeat = 3;
   float dmax = 0;
+  std::string bake;  // empty: render hit points; vertex | atlas: the bake's elements
+  int resolution = 512;
 };
 
 Options parse(int argc, char** argv) {
@@ -56,6 +66,8 @@ Options parse(int argc, char** argv) {
     else if (a == "--dmax") o.dmax = std::stof(next());
     else if (a == "--threads") o.threads = std::stoul(next());
     else if (a == "--repeat") o.repeat = std::stoul(next());
+    else if (a == "--bake") o.bake = next();
+    else if (a == "--resolution") o.resolution = std::stoi(next());
     else if (o.scene.empty()) o.scene = a;
     else std::exit((std::fprintf(stderr, "unknown argument %s\n", a.c_str()), 2));
   }
@@ -121,16 +133,31 @@ int main(int argc, char** argv) {
   const PinholeCamera pinhole(camera, o.width, o.height);
   tbb::task_arena arena(o.threads > 0 ? int(o.threads) : tbb::task_arena::automatic);
 
-  // The same hit points the renderer's first bounce sees (pixel centres).
+  // The same hit points the renderer's first bounce sees (pixel centres), or the bake's elements.
   std::vector<HitPoint> points;
-  for (uint32_t y = 0; y < o.height; ++y)
-    for (uint32_t x = 0; x < o.width; ++x) {
-      const Ray ray = pinhole.generate(x + 0.5f, y + 0.5f);
-      Hit hit;
-      if (!rs.intersect(ray, &hit)) continue;
-      const SurfacePoint sp = rs.surface(ray, hit);
-      points.push_back({sp.position, sp.geometric_normal, sp.shading_normal, uint64_t(y) * o.width + x});
+  BakeSettings bake;
+  BakeElements elements;
+  if (!o.bake.empty()) {
+    bake.target = parse_bake_target(o.bake, "--bake");
+    bake.rays = o.rays;
+    bake.atlas.resolution = o.resolution;
+    bake.invalid_probe_rays = 0;  // the probe times obscurance rays only
+    Warnings warnings;
+    elements = make_bake_elements(scene, bake, warnings);
+    for (size_t i = 0; i < elements.elements.size(); ++i) {
+      const BakeElement& e = elements.elements[i];
+      if (e.usable) points.push_back({e.origin, e.geometric_normal, e.normal, i});
     }
+  } else {
+    for (uint32_t y = 0; y < o.height; ++y)
+      for (uint32_t x = 0; x < o.width; ++x) {
+        const Ray ray = pinhole.generate(x + 0.5f, y + 0.5f);
+        Hit hit;
+        if (!rs.intersect(ray, &hit)) continue;
+        const SurfacePoint sp = rs.surface(ray, hit);
+        points.push_back({sp.position, sp.geometric_normal, sp.shading_normal, uint64_t(y) * o.width + x});
+      }
+  }
   const auto sampler = make_sampler("halton", o.rays, 1);
   const auto falloff = make_falloff("sqrt");
 
@@ -205,6 +232,25 @@ int main(int argc, char** argv) {
       });
     });
   });
+  // The whole bake job on the same elements (no colour bleeding, sqrt rho, halton: the same rays).
+  double t_bake = 0;
+  uint64_t bake_rays = 0;
+  if (!o.bake.empty()) {
+    ObscuranceSettings obscurance;
+    obscurance.dmax = dmax;
+    obscurance.color_bleeding = false;
+    RenderSettings render;
+    render.sampler = "halton";
+    render.seed = 1;
+    render.threads = o.threads;
+    const Baker baker(rs, elements, bake, obscurance, render);
+    BakeJobOptions job;
+    job.threads = o.threads;
+    t_bake = best_seconds(o.repeat, [] {}, [&] {
+      BakeValues values;
+      bake_rays = run_bake(baker, values, job, nullptr).rays;
+    });
+  }
   for (const HitPoint& hp : points) {
     const Frame frame(hp.ns);
     for (uint32_t i = 0; i < o.rays; ++i)
@@ -240,7 +286,8 @@ int main(int argc, char** argv) {
   row("Embree rtcIntersect1M stream (closest, dmax)", n, t_stream, -1);
   row("Embree rtcOccluded1 (any hit, dmax)", n, t_occluded, -1);
   row("obscura estimator (sqrt rho, halton)", estimator_rays, t_estimator, w_error);
-  std::printf("\nhit points %zu, %u rays each, dmax %.4g, threads %s; validation %s\n", points.size(), o.rays, dmax,
+  if (!o.bake.empty()) row("obscura bake job (run_bake)", bake_rays, t_bake, -1);
+  std::printf("\n%s %zu, %u rays each, dmax %.4g, threads %s; validation %s\n", o.bake.empty() ? "hit points" : ("bake elements (" + o.bake + ")").c_str(), points.size(), o.rays, dmax,
               o.threads ? std::to_string(o.threads).c_str() : "all", valid ? "passed" : "FAILED");
   rtcReleaseScene(plain);
   return valid ? 0 : 1;

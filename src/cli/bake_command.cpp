@@ -126,7 +126,7 @@ int run_bake_command(const BakeOptions& o) {
     stats = run_bake(baker, values, job, &progress);
   } catch (const Cancelled&) {
     if (!o.checkpoint.empty())
-      std::fprintf(stderr, "\nobscura: checkpoint saved to %s; add --resume to continue\n", o.checkpoint.c_str());
+      std::fprintf(stderr, "obscura: checkpoint saved to %s; add --resume to continue\n", o.checkpoint.c_str());
     throw;
   }
 
