@@ -49,6 +49,10 @@ struct GlbLightmap {
   std::vector<uint8_t> obscurance_png;  // RGB lightmap (sRGB 8-bit)
   std::vector<uint8_t> occlusion_png;   // grey occlusion (linear 8-bit)
 };
+// The PNGs a .glb embeds for an atlas bake: the RGB lightmap and its occlusion_value() map.
+// `what` names the output in error messages.
+GlbLightmap glb_lightmap(const Image& lightmap, bool color_bleeding, Rgb average_reflectivity, const std::string& what);
+
 // glTF 2.0 binary: one mesh per object, COLOR_0 = W (vertex/patch) or TEXCOORD_1 + the lightmap
 // as the material's occlusionTexture (R channel) with the RGB lightmap kept beside it.
 void write_bake_glb(const std::string& path, const Scene& scene, const std::vector<BakedMesh>& meshes,

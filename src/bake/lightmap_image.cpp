@@ -2,6 +2,7 @@
 #include <algorithm>
 
 #include "bake/bake_export.h"
+#include "core/error.h"
 
 namespace obscura {
 
@@ -14,6 +15,18 @@ float occlusion_value(Rgb w, const float* ao, bool color_bleeding, Rgb average_r
     v = rave > 0 ? w.luminance() / rave : 0.0f;
   }
   return v > 0 ? std::min(v, 1.0f) : 0.0f;  // NaN -> 0
+}
+
+GlbLightmap glb_lightmap(const Image& lightmap, bool color_bleeding, Rgb average_reflectivity, const std::string& what) {
+  Image occlusion(lightmap.width, lightmap.height);
+  ImageLayer& grey = occlusion.add_layer("occlusion");
+  const ImageLayer* w = lightmap.find("obscurance");
+  const ImageLayer* ao = lightmap.find("ao");
+  if (!w) throw InputError(what, "", "the lightmap has no obscurance layer");
+  for (size_t k = 0; k < grey.pixels.size(); ++k)
+    grey.pixels[k] = Rgb(occlusion_value(w->pixels[k], ao ? &ao->pixels[k].r : nullptr, color_bleeding, average_reflectivity));
+  return {encode_png(lightmap, "obscurance", PngEncoding::Srgb8, what),
+          encode_png(occlusion, "occlusion", PngEncoding::Linear8, what)};
 }
 
 Image lightmap_image(const BakeElements& elements, const BakeValues& values, int padding) {

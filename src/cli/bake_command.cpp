@@ -177,17 +177,7 @@ int run_bake_command(const BakeOptions& o) {
     else if (ext == ".json") write_file_atomically(out, summary.dump(2) + "\n");
     else if (ext == ".glb") {
       std::optional<GlbLightmap> maps;
-      if (lightmap) {
-        Image occlusion(lightmap->width, lightmap->height);
-        ImageLayer& grey = occlusion.add_layer("occlusion");
-        const ImageLayer& w = *lightmap->find("obscurance");
-        const ImageLayer* ao = lightmap->find("ao");
-        for (size_t k = 0; k < grey.pixels.size(); ++k)
-          grey.pixels[k] = Rgb(occlusion_value(w.pixels[k], ao ? &ao->pixels[k].r : nullptr,
-                                               obscurance.color_bleeding, ambient.average_reflectivity));
-        maps = GlbLightmap{encode_png(*lightmap, "obscurance", PngEncoding::Srgb8, out),
-                           encode_png(occlusion, "occlusion", PngEncoding::Linear8, out)};
-      }
+      if (lightmap) maps = glb_lightmap(*lightmap, obscurance.color_bleeding, ambient.average_reflectivity, out);
       write_bake_glb(out, loaded.scene, get_meshes(), maps ? &*maps : nullptr);
     }
   }
