@@ -119,7 +119,7 @@ double best_seconds(uint32_t repeat, R&& reset, F&& f) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   const Options o = parse(argc, argv);
   const Scene scene = load_scene(o.scene);
   EmbreeDevice device(o.threads);
@@ -291,4 +291,13 @@ int main(int argc, char** argv) {
               o.threads ? std::to_string(o.threads).c_str() : "all", valid ? "passed" : "FAILED");
   rtcReleaseScene(plain);
   return valid ? 0 : 1;
+}
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "obscura_ray_probe: error: %s\n", e.what());
+    return 1;
+  }
 }
