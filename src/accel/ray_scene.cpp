@@ -15,6 +15,23 @@ float offset_scale(Vec3 p) {
   return 1e-5f + m * 8e-6f;
 }
 
+// Embree filter (intersect and occluded): rejects hits where the alpha coverage is below the cutoff.
+void alpha_filter(const RTCFilterFunctionNArguments* args) {
+  const auto* cut = static_cast<const detail::AlphaCut*>(args->geometryUserPtr);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] != -1) continue;
+    const uint32_t tri = RTCHitN_primID(args->hit, args->N, i);
+    const float b1 = RTCHitN_u(args->hit, args->N, i), b2 = RTCHitN_v(args->hit, args->N, i);
+    Vec2 uv(0, 0);
+    const TriangleMesh& mesh = *cut->mesh;
+    if (!mesh.uvs.empty()) {
+      const uint32_t i0 = mesh.indices[3 * tri], i1 = mesh.indices[3 * tri + 1], i2 = mesh.indices[3 * tri + 2];
+      uv = mesh.uvs[i0] * (1.0f - b1 - b2) + mesh.uvs[i1] * b1 + mesh.uvs[i2] * b2;
+    }
+    if (cut->alpha->alpha(uv) < cut->cutoff) args->valid[i] = 0;
+  }
+}
+
 }  // namespace
 
 Ray spawn_ray(Vec3 p, Vec3 ng, Vec3 dir, float tmax) {
@@ -40,6 +57,7 @@ RayScene::RayScene(const EmbreeDevice& device, const Scene& scene) : scene_(scen
   handle_ = rtcNewScene(device.handle());
   rtcSetSceneFlags(handle_, RTC_SCENE_FLAG_ROBUST);
   rtcSetSceneBuildQuality(handle_, RTC_BUILD_QUALITY_MEDIUM);
+  alpha_cuts_.reserve(scene.objects.size());  // filter functions point into it: no reallocation
   for (uint32_t id = 0; id < scene.objects.size(); ++id) {
     const TriangleMesh& mesh = scene.objects[id].mesh;
     RTCGeometry geometry = rtcNewGeometry(device.handle(), RTC_GEOMETRY_TYPE_TRIANGLE);
@@ -59,6 +77,13 @@ RayScene::RayScene(const EmbreeDevice& device, const Scene& scene) : scene_(scen
       vertices[3 * i + 2] = mesh.positions[i].z;
     }
     std::copy(mesh.indices.begin(), mesh.indices.end(), indices);
+    const Material& material = scene.materials[scene.objects[id].material];
+    if (material.alpha_texture) {
+      alpha_cuts_.push_back({&mesh, material.alpha_texture.get(), material.alpha_cutoff});
+      rtcSetGeometryUserData(geometry, &alpha_cuts_.back());
+      rtcSetGeometryIntersectFilterFunction(geometry, alpha_filter);
+      rtcSetGeometryOccludedFilterFunction(geometry, alpha_filter);
+    }
     rtcCommitGeometry(geometry);
     rtcAttachGeometryByID(handle_, geometry, id);
     rtcReleaseGeometry(geometry);

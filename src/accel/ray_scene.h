@@ -1,4 +1,6 @@
 // The immutable ray-tracing scene: Embree geometry plus the per-vertex data shading needs.
+// Alpha-cut materials (leaf cards) are holes for every ray where their coverage is below the
+// cutoff, by Embree intersection and occlusion filter functions on those objects only.
 #pragma once
 
 #include <embree3/rtcore.h>
@@ -11,6 +13,16 @@
 #include "scene/scene.h"
 
 namespace obscura {
+
+namespace detail {
+// Per alpha-cut object (Material::alpha_texture): what its Embree filter functions read to turn
+// hits where the coverage is below the cutoff into holes, for closest and any-hit queries alike.
+struct AlphaCut {
+  const TriangleMesh* mesh;
+  const Texture* alpha;
+  float cutoff;
+};
+}  // namespace detail
 
 class RayScene {
  public:
@@ -36,7 +48,9 @@ class RayScene {
   RTCScene handle_ = nullptr;
   Bounds3 bounds_;
   double build_seconds_ = 0;
+  std::vector<detail::AlphaCut> alpha_cuts_;  // one per alpha-cut object
 };
+
 
 namespace detail {
 inline void fill_ray(const Ray& ray, RTCRay& r) {

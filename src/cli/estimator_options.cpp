@@ -53,6 +53,12 @@ void EstimatorOptions::add_to(CLI::App& app) {
   app.add_option("--seed", seed, "Random seed (default 0); the same seed gives the same result on any thread count");
   app.add_option("--ambient-intensity", ambient_intensity, "Override IA (r,g,b radiance), eq. 3.3/4.2");
   app.add_option("--average-reflectivity", average_reflectivity, "Override Rave (r,g,b), eq. 3.4");
+  app.add_option("--nondiffuse", nondiffuse,
+                 "Obscurance rays meeting mirrors/glass (6.2.2): reflect-distance, reflect-sum (default), ambient")
+      ->check(CLI::IsMember({"reflect-distance", "reflect-sum", "ambient"}));
+  app.add_option("--translucent-occluder", translucent_occluder,
+                 "R(Q) of a translucent occluder as a fraction of Rave, 0 (black) to 1 (Rave); default 0.5")
+      ->check(CLI::Range(0.0f, 1.0f));
 }
 
 void EstimatorOptions::apply(ObscuranceSettings& obscurance, RenderSettings& render) const {
@@ -63,6 +69,8 @@ void EstimatorOptions::apply(ObscuranceSettings& obscurance, RenderSettings& ren
   if (seed) render.seed = *seed;
   if (ambient_intensity) obscurance.ambient_intensity = parse_rgb(*ambient_intensity, "--ambient-intensity");
   if (average_reflectivity) obscurance.average_reflectivity = parse_rgb(*average_reflectivity, "--average-reflectivity");
+  if (nondiffuse) obscurance.nondiffuse = *nondiffuse;
+  if (translucent_occluder) obscurance.translucent_occluder = *translucent_occluder;
 }
 
 }  // namespace obscura::cli

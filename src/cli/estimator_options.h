@@ -16,6 +16,8 @@ struct EstimatorOptions {
   std::optional<float> dmax;
   std::optional<std::string> rho, color_bleeding, sampler, ambient_intensity, average_reflectivity;
   std::optional<uint64_t> seed;
+  std::optional<std::string> nondiffuse;
+  std::optional<float> translucent_occluder;
 
   void add_to(CLI::App& app);
   // Overrides the fields of `obscurance` / `render` that were given on the command line.

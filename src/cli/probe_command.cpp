@@ -38,7 +38,7 @@ int run_probe(const ProbeOptions& o) {
   const auto falloff = make_falloff(loaded.obscurance.rho);
   const auto sampler = make_sampler(loaded.render.sampler, o.rays, loaded.render.seed);
   const ObscuranceEstimator estimator(scene, *falloff, *sampler, dmax, loaded.obscurance.color_bleeding,
-                                      ambient.average_reflectivity);
+                                      ambient.average_reflectivity, nondiffuse_settings(loaded.obscurance));
   const ObscuranceEstimate e = estimator.estimate(p, n, n, 0, Dim::Obscurance);
   const nlohmann::json out = {{"W", to_json_array(e.w)},
                               {"stderr", to_json_array(e.standard_error())},
@@ -49,6 +49,7 @@ int run_probe(const ProbeOptions& o) {
                               {"dmax", dmax},
                               {"rho", loaded.obscurance.rho},
                               {"color_bleeding", loaded.obscurance.color_bleeding},
+                              {"nondiffuse", loaded.obscurance.nondiffuse},
                               {"sampler", loaded.render.sampler}};
   std::printf("%s\n", out.dump(2).c_str());
   return 0;

@@ -80,4 +80,44 @@ TriangleMesh make_sphere(Vec3 center, float radius, int segments_longitude, int 
   return m;
 }
 
+TriangleMesh make_lathe(Vec3 center, const std::vector<Vec2>& profile, int segments) {
+  const int nu = std::max(segments, 3);
+  const int nv = static_cast<int>(profile.size());
+  TriangleMesh m;
+  if (nv < 2) return m;
+  constexpr double kPi = 3.14159265358979323846;
+  std::vector<double> cos_phi(nu + 1), sin_phi(nu + 1);
+  for (int j = 0; j <= nu; ++j) {
+    const double phi = 2 * kPi * (j % nu) / nu;
+    cos_phi[j] = std::cos(phi);
+    sin_phi[j] = std::sin(phi);
+  }
+  for (int i = 0; i < nv; ++i) {
+    // Tangent of the profile by central differences; the outward normal is the tangent turned clockwise.
+    const Vec2 a = profile[std::max(i - 1, 0)], b = profile[std::min(i + 1, nv - 1)];
+    const Vec2 t = b - a;
+    float nr = t.y, ny = -t.x;
+    const float len = std::sqrt(nr * nr + ny * ny);
+    if (len > 0) nr /= len, ny /= len;
+    const float r = profile[i].x;
+    if (r == 0) nr = 0, ny = ny >= 0 ? 1.0f : -1.0f;  // on the axis: straight up or down
+    for (int j = 0; j <= nu; ++j) {
+      const float c = static_cast<float>(cos_phi[j]), s = static_cast<float>(-sin_phi[j]);
+      m.positions.push_back(center + Vec3(r * c, profile[i].y, r * s));
+      m.normals.push_back(normalize(Vec3(nr * c, ny, nr * s)));
+      m.uvs.push_back({static_cast<float>(j) / nu, static_cast<float>(i) / (nv - 1)});
+    }
+  }
+  const auto vertex = [nu](int i, int j) { return static_cast<uint32_t>(i * (nu + 1) + j); };
+  for (int i = 0; i + 1 < nv; ++i) {
+    for (int j = 0; j < nu; ++j) {
+      const uint32_t a = vertex(i, j), b = vertex(i, j + 1), c = vertex(i + 1, j + 1), d = vertex(i + 1, j);
+      // Skip the zero-area half of a quad that touches the axis.
+      if (profile[i].x != 0) m.indices.insert(m.indices.end(), {a, b, c});
+      if (profile[i + 1].x != 0) m.indices.insert(m.indices.end(), {a, c, d});
+    }
+  }
+  return m;
+}
+
 }  // namespace obscura

@@ -2,6 +2,8 @@
 // and tests. All meshes wind counter-clockwise seen from the front (the side the normals face).
 #pragma once
 
+#include <vector>
+
 #include "core/vec.h"
 #include "geometry/triangle_mesh.h"
 
@@ -20,5 +22,12 @@ TriangleMesh make_box(Vec3 lo, Vec3 hi);
 // closed: seam and pole vertices are duplicated only for their uvs and have bit-identical
 // positions. `inward` flips winding and normals, so that the front faces the centre (enclosures).
 TriangleMesh make_sphere(Vec3 center, float radius, int segments_longitude, int segments_latitude, bool inward = false);
+
+// Surface of revolution about the +y axis through `center`: `profile` lists (radius, height)
+// points from bottom to top; `segments` (>= 3) around the axis. A profile that starts and ends on
+// the axis (radius 0) gives a closed mesh, facing outwards where the profile runs with the solid
+// on its left (up the outside, down an inner wall). Smooth normals from the profile's tangents;
+// uvs: u around the axis, v along the profile.
+TriangleMesh make_lathe(Vec3 center, const std::vector<Vec2>& profile, int segments);
 
 }  // namespace obscura

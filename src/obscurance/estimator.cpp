@@ -6,6 +6,7 @@
 
 #include "core/frame.h"
 #include "core/no_init.h"
+#include "geometry/dielectric.h"
 #include "sampling/warp.h"
 
 namespace obscura {
@@ -16,13 +17,80 @@ Rgb ObscuranceEstimate::standard_error() const {
 }
 
 ObscuranceEstimator::ObscuranceEstimator(const RayScene& scene, const Falloff& falloff, const Sampler& sampler,
-                                         float dmax, bool color_bleeding, Rgb average_reflectivity)
+                                         float dmax, bool color_bleeding, Rgb average_reflectivity,
+                                         NonDiffuseSettings nondiffuse)
     : scene_(scene),
       falloff_(falloff),
       sampler_(sampler),
       dmax_(dmax),
       color_bleeding_(color_bleeding),
-      open_value_(color_bleeding ? average_reflectivity : Rgb(1.0f)) {}
+      open_value_(color_bleeding ? average_reflectivity : Rgb(1.0f)),
+      nondiffuse_(nondiffuse) {
+  const auto& objects = scene.scene().objects;
+  special_.resize(objects.size());
+  for (size_t i = 0; i < objects.size(); ++i) {
+    special_[i] = !scene.material(objects[i].material).is_purely_diffuse();
+    any_special_ = any_special_ || special_[i];
+  }
+}
+
+float ObscuranceEstimator::rho(float d) const {
+  if (!(d < dmax_)) return 1.0f;
+  float r;
+  falloff_.evaluate(&d, 1, dmax_, &r);
+  return r;
+}
+
+Rgb ObscuranceEstimator::follow(Ray ray, Hit hit, uint64_t element, uint32_t index, uint32_t dimension,
+                                uint32_t& traced) const {
+  const NonDiffusePolicy policy = nondiffuse_.policy;
+  const float first = hit.t;  // P-Q: the distance of policy (a)
+  float travelled = 0;        // segments before the current one
+  Rgb weight(1.0f);
+  for (uint32_t event = 0;; ++event) {
+    const float total = travelled + hit.t;
+    const SurfacePoint sp = scene_.surface(ray, hit);
+    const Material& m = scene_.material(sp.material);
+    // Without colour bleeding every opaque hit is an occluder, whatever its albedo: the absorbed
+    // remainder counts as diffuse.
+    const float diffuse = color_bleeding_ ? m.diffuse : 1.0f - (m.specular + m.transparent + m.translucent);
+    const uint32_t dim = dimension + Dim::LobeChoice + event * Dim::kDimsPerBounce;
+    float u = m.is_purely_diffuse() ? 0.0f : sampler_.get_1d(element, index, dim);
+    if ((u -= diffuse) < 0) {
+      const float d = policy == NonDiffusePolicy::kReflectDistance ? first : total;
+      const Rgb r = color_bleeding_ ? m.tint(sp.uv) : Rgb(1.0f);
+      return weight * r * rho(d);
+    }
+    Vec3 dir;
+    if ((u -= m.specular) < 0) {
+      if (policy == NonDiffusePolicy::kAmbient) return weight * open_value_;
+      dir = reflect(-ray.direction, sp.shading_normal);
+      if (color_bleeding_) weight *= m.specular_color;
+    } else if ((u -= m.transparent) < 0) {
+      if (policy == NonDiffusePolicy::kAmbient) return weight * open_value_;
+      // Entering through the front face goes from air (1) into the material (ior).
+      const Vec3 wo = -ray.direction;
+      const float eta = sp.front_face ? m.ior : 1.0f / m.ior;
+      const float fresnel = fresnel_dielectric(dot(wo, sp.shading_normal), eta);
+      const float u_fresnel = sampler_.get_1d(element, index, dimension + Dim::RussianRoulette + event * Dim::kDimsPerBounce);
+      if (u_fresnel < fresnel || !refract(wo, sp.shading_normal, eta, &dir)) dir = reflect(wo, sp.shading_normal);
+      if (color_bleeding_) weight *= m.transmission_color;
+    } else if ((u -= m.translucent) < 0) {
+      return weight * open_value_ * nondiffuse_.translucent_occluder;  // rho = 1
+    } else {
+      return Rgb(0.0f);  // absorbed
+    }
+    if (event + 1 >= nondiffuse_.max_events) return weight * open_value_;
+    // (b) limits the whole path to dmax; (a) limits each segment to dmax and keeps rho(P-Q).
+    const float tmax = policy == NonDiffusePolicy::kReflectSum ? dmax_ - total : dmax_;
+    if (!(tmax > 0)) return weight * open_value_;
+    ray = spawn_ray(sp.position, sp.geometric_normal, dir, tmax);
+    travelled = total;
+    ++traced;
+    if (!scene_.intersect(ray, &hit))
+      return policy == NonDiffusePolicy::kReflectDistance ? weight * open_value_ * rho(first) : weight * open_value_;
+  }
+}
 
 Rgb ObscuranceEstimator::reflectivity_at(const Ray& ray, const Hit& hit) const {
   const Material& m = scene_.material(scene_.scene().objects[hit.object].material);
@@ -55,15 +123,17 @@ ObscuranceEstimate ObscuranceEstimator::estimate(Vec3 p, Vec3 ng, Vec3 ns, uint6
   // streams, 45% slower. Single rays it is.)
   double sum[3] = {0, 0, 0}, sum2[3] = {0, 0, 0};
   const Vec3 origin = offset_origin(p, ng);  // every traced direction is on the side of ng
-  const bool step = falloff_.is_step();
+  // Any-hit queries for step rho only where every occluder is opaque and diffuse.
+  const bool step = falloff_.is_step() && !any_special_;
   uint32_t traced = 0;
   constexpr uint32_t kBatch = 16;
   NoInit<Vec3> dirs[kBatch];
   NoInit<Rgb> reflectivity[kBatch];
   float distance[kBatch], rho[kBatch];
   // What a ray contributes: open (nothing within dmax), a hit (rho, times R(Q) with colour
-  // bleeding) or blocked (below the surface, or any hit for step rho): 0.
-  enum Outcome : uint8_t { kBlocked, kOpen, kHit };
+  // bleeding), blocked (below the surface, or any hit for step rho): 0, or followed (a
+  // non-diffuse hit, whose value `follow` computed into reflectivity[k]).
+  enum Outcome : uint8_t { kBlocked, kOpen, kHit, kFollowed };
   Outcome outcome[kBatch];
   for (uint32_t first = 0; first < n; first += kBatch) {
     const uint32_t count = std::min(kBatch, n - first);
@@ -81,6 +151,9 @@ ObscuranceEstimate ObscuranceEstimator::estimate(Vec3 p, Vec3 ng, Vec3 ns, uint6
         outcome[k] = scene_.occluded(ray) ? kBlocked : kOpen;
       } else if (!scene_.intersect(ray, &hit)) {
         outcome[k] = kOpen;
+      } else if (any_special_ && special_[hit.object]) {
+        outcome[k] = kFollowed;
+        reflectivity[k].value = follow(ray, hit, element, first + k, dimension, traced);
       } else {
         outcome[k] = kHit;
         distance[k] = hit.t;
@@ -92,6 +165,7 @@ ObscuranceEstimate ObscuranceEstimator::estimate(Vec3 p, Vec3 ng, Vec3 ns, uint6
       Rgb value(0.0f);
       if (outcome[k] == kOpen) value = open_value_;
       else if (outcome[k] == kHit) value = color_bleeding_ ? reflectivity[k].value * rho[k] : Rgb(rho[k]);
+      else if (outcome[k] == kFollowed) value = reflectivity[k].value;
       for (int c = 0; c < 3; ++c) {
         sum[c] += value[c];
         sum2[c] += double(value[c]) * value[c];

@@ -1,13 +1,17 @@
 // Monte Carlo estimator of the obscurance W(P) (eq. 3.6, and eq. 4.3 with colour bleeding):
 // cosine-distributed rays limited to dmax, each contributing ρ(d) (times R(Q) with colour
-// bleeding), or 1 (Rave with colour bleeding) when nothing is hit within dmax.
+// bleeding), or 1 (Rave with colour bleeding) when nothing is hit within dmax. Rays that meet
+// mirrors, glass or translucent surfaces follow obscurance/nondiffuse.h; scenes without such
+// materials never leave the plain diffuse loop.
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include "accel/ray_scene.h"
 #include "core/rgb.h"
 #include "obscurance/falloff.h"
+#include "obscurance/nondiffuse.h"
 #include "sampling/sampler.h"
 
 namespace obscura {
@@ -25,7 +29,7 @@ class ObscuranceEstimator {
   // `sampler.count()` is the number of rays per estimate. `open_value` is what a ray that meets
   // nothing within dmax contributes: Rave with colour bleeding, 1 without.
   ObscuranceEstimator(const RayScene& scene, const Falloff& falloff, const Sampler& sampler, float dmax,
-                      bool color_bleeding, Rgb average_reflectivity);
+                      bool color_bleeding, Rgb average_reflectivity, NonDiffuseSettings nondiffuse = {});
 
   // W at point `p` with geometric normal `ng` and shading normal `ns` (both on the side the
   // obscurance hemisphere faces). `element` seeds the sampler (pixel sample, texel, vertex).
@@ -39,10 +43,15 @@ class ObscuranceEstimator {
   float dmax() const { return dmax_; }
   bool color_bleeding() const { return color_bleeding_; }
   uint32_t rays_per_estimate() const { return sampler_.count(); }
+  const NonDiffuseSettings& nondiffuse() const { return nondiffuse_; }
 
  private:
   // R(Q) at a hit, with the texture looked up only where the material has one.
   Rgb reflectivity_at(const Ray& ray, const Hit& hit) const;
+  // The value of obscurance ray `index` whose first hit is on a non-diffuse object: one lobe per
+  // hit, mirrors and glass followed per the policy. Adds the rays it traces to `traced`.
+  Rgb follow(Ray ray, Hit hit, uint64_t element, uint32_t index, uint32_t dimension, uint32_t& traced) const;
+  float rho(float d) const;
 
   const RayScene& scene_;
   const Falloff& falloff_;
@@ -50,6 +59,9 @@ class ObscuranceEstimator {
   float dmax_;
   bool color_bleeding_;
   Rgb open_value_;
+  NonDiffuseSettings nondiffuse_;
+  std::vector<uint8_t> special_;  // per object: its material is not purely diffuse
+  bool any_special_ = false;
 };
 
 }  // namespace obscura

@@ -2,4 +2,6 @@ list(APPEND OBSCURA_SOURCES
   src/obscurance/ambient.cpp
   src/obscurance/estimator.cpp
   src/obscurance/falloff.cpp
+  src/obscurance/inner_obscurance.cpp
+  src/obscurance/nondiffuse.cpp
 )

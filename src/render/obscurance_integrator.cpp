@@ -1,6 +1,7 @@
 #include "render/obscurance_integrator.h"
 
-#include "render/dielectric.h"
+#include "geometry/dielectric.h"
+#include "obscurance/inner_obscurance.h"
 #include "sampling/hash.h"
 
 namespace obscura {
@@ -13,10 +14,12 @@ ObscuranceIntegrator::ObscuranceIntegrator(const IntegratorInputs& inputs)
     : in_(inputs),
       pixel_sampler_(make_sampler(inputs.render.sampler, inputs.render.spp, inputs.render.seed)),
       obscurance_sampler_(make_sampler(inputs.render.sampler, inputs.obscurance.rays, mix64(inputs.render.seed + 1))),
+      inner_sampler_(make_sampler(inputs.render.sampler, inputs.obscurance.rays, mix64(inputs.render.seed + 2))),
       falloff_(make_falloff(inputs.obscurance.rho)),
       estimator_(std::make_unique<ObscuranceEstimator>(inputs.scene, *falloff_, *obscurance_sampler_, inputs.dmax,
                                                         inputs.obscurance.color_bleeding,
-                                                        inputs.average_reflectivity)) {}
+                                                        inputs.average_reflectivity,
+                                                        nondiffuse_settings(inputs.obscurance))) {}
 
 void ObscuranceIntegrator::trace(const Ray& camera_ray, uint64_t pixel, uint32_t sample, Rgb* aovs,
                                  RayCounts& counts) const {
@@ -47,10 +50,20 @@ void ObscuranceIntegrator::trace(const Ray& camera_ray, uint64_t pixel, uint32_t
       if (r.is_black()) continue;
       const Vec3 ng = side == 0 ? sp.geometric_normal : -sp.geometric_normal;
       const Vec3 ns = side == 0 ? sp.shading_normal : -sp.shading_normal;
+      const uint64_t element = hash_combine(hash_combine(pixel, sample), depth * 2 + side);
+      if (side == 1 && m.has_inner_obscurance()) {
+        // A solid translucent material (6.2.3): no direct light, the inner obscurance of eq. 6.1.
+        const InnerObscuranceEstimate g =
+            estimate_inner_obscurance(scene, *inner_sampler_, sp.position, ng, ns, m.inner_dmax, element, Dim::Obscurance);
+        counts.obscurance += g.traced;
+        const Rgb indirect = m.absorption * m.translucent * in_.average_reflectivity * in_.ambient_intensity * g.g;
+        light += indirect;
+        if (primary) aovs[kIndirect] += indirect;
+        continue;
+      }
       const Vec2 u_light = pixel_sampler_->get_2d(pixel, sample, dim + Dim::LightPoint);
       const float u_select = pixel_sampler_->get_1d(pixel, sample, dim + Dim::LightSelect);
       const Rgb direct = in_.lights.direct_lambert(sp.position, ng, ns, r, u_select, u_light, false, 1.0f, counts);
-      const uint64_t element = hash_combine(hash_combine(pixel, sample), depth * 2 + side);
       const ObscuranceEstimate w = estimator_->estimate(sp.position, ng, ns, element, Dim::Obscurance);
       counts.obscurance += w.traced;
       const Rgb indirect = r * in_.ambient_intensity * w.w;

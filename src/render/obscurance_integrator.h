@@ -1,6 +1,7 @@
 // Ray-traced obscurances (dissertation 6.1, fig. 6.1): at each diffuse hit, direct light by shadow
 // rays plus indirect light R(P) * IA * W(P) from Nobs obscurance rays; mirrors and glass are
-// followed recursively. AOVs: final, obscurance, diffuse, direct, indirect, specular.
+// followed recursively; obscurance rays meeting them follow 6.2.2 (obscurance/nondiffuse.h), and
+// solid translucent materials show inner obscurances (6.2.3). AOVs: final, obscurance, diffuse, direct, indirect, specular.
 #pragma once
 
 #include <memory>
@@ -19,7 +20,7 @@ class ObscuranceIntegrator final : public Integrator {
 
  private:
   IntegratorInputs in_;
-  std::unique_ptr<Sampler> pixel_sampler_, obscurance_sampler_;
+  std::unique_ptr<Sampler> pixel_sampler_, obscurance_sampler_, inner_sampler_;
   std::unique_ptr<Falloff> falloff_;
   std::unique_ptr<ObscuranceEstimator> estimator_;
 };

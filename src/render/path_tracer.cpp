@@ -3,7 +3,7 @@
 #include <algorithm>
 
 #include "core/frame.h"
-#include "render/dielectric.h"
+#include "geometry/dielectric.h"
 #include "sampling/warp.h"
 
 namespace obscura {

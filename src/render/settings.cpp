@@ -7,6 +7,7 @@
 #include "core/json_keys.h"
 #include "core/json_values.h"
 #include "obscurance/falloff.h"
+#include "obscurance/nondiffuse.h"
 #include "render/integrator.h"
 #include "sampling/sampler.h"
 
@@ -38,13 +39,17 @@ Rgb get_rgb(const nlohmann::json& j, const std::string& key, const std::string& 
 
 void read_settings(const nlohmann::json& j, const std::string& path, const std::string& file, ObscuranceSettings& s) {
   check_known_keys(j, path,
-                   {"rays", "dmax", "rho", "color_bleeding", "average_reflectivity", "ambient_intensity"}, file);
+                   {"rays", "dmax", "rho", "color_bleeding", "average_reflectivity", "ambient_intensity", "nondiffuse",
+                    "translucent_occluder"},
+                   file);
   if (j.contains("rays")) s.rays = get<uint32_t>(j, "rays", path, file);
   if (j.contains("dmax")) s.dmax = get<float>(j, "dmax", path, file);
   if (j.contains("rho")) s.rho = get<std::string>(j, "rho", path, file);
   if (j.contains("color_bleeding")) s.color_bleeding = get<bool>(j, "color_bleeding", path, file);
   if (j.contains("average_reflectivity")) s.average_reflectivity = get_rgb(j, "average_reflectivity", path, file);
   if (j.contains("ambient_intensity")) s.ambient_intensity = get_rgb(j, "ambient_intensity", path, file);
+  if (j.contains("nondiffuse")) s.nondiffuse = get<std::string>(j, "nondiffuse", path, file);
+  if (j.contains("translucent_occluder")) s.translucent_occluder = get<float>(j, "translucent_occluder", path, file);
 }
 
 void read_settings(const nlohmann::json& j, const std::string& path, const std::string& file, RenderSettings& s) {
@@ -69,6 +74,8 @@ nlohmann::json to_json(const ObscuranceSettings& s) {
   if (s.dmax) j["dmax"] = *s.dmax;
   if (s.average_reflectivity) j["average_reflectivity"] = to_json_array(*s.average_reflectivity);
   if (s.ambient_intensity) j["ambient_intensity"] = to_json_array(*s.ambient_intensity);
+  j["nondiffuse"] = s.nondiffuse;
+  j["translucent_occluder"] = s.translucent_occluder;
   return j;
 }
 
@@ -79,10 +86,20 @@ nlohmann::json to_json(const RenderSettings& s) {
           {"ao_distance", s.ao_distance}};
 }
 
+NonDiffuseSettings nondiffuse_settings(const ObscuranceSettings& s) {
+  NonDiffuseSettings n;
+  n.policy = parse_nondiffuse_policy(s.nondiffuse);
+  n.translucent_occluder = s.translucent_occluder;
+  return n;
+}
+
 void validate(const ObscuranceSettings& s) {
   if (s.rays == 0) throw InputError("", "obs-rays", "must be at least 1");
   if (s.dmax && !(std::isfinite(*s.dmax) && *s.dmax > 0)) throw InputError("", "dmax", "must be a positive number");
   make_falloff(s.rho);  // throws with the list of names
+  parse_nondiffuse_policy(s.nondiffuse);  // likewise
+  if (!(s.translucent_occluder >= 0 && s.translucent_occluder <= 1))
+    throw InputError("", "translucent_occluder", "must be in [0, 1] (0 = black, 1 = Rave)");
 }
 
 void validate(const RenderSettings& s) {

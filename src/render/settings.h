@@ -9,6 +9,7 @@
 #include <string>
 
 #include "core/rgb.h"
+#include "obscurance/nondiffuse.h"
 
 namespace obscura {
 
@@ -19,6 +20,9 @@ struct ObscuranceSettings {
   bool color_bleeding = true;      // eq. 4.1 (on) or eq. 3.1 (off)
   std::optional<Rgb> average_reflectivity;  // override Rave (eq. 3.4)
   std::optional<Rgb> ambient_intensity;     // override IA (eq. 3.3 / 4.2)
+  // Obscurance rays meeting mirrors, glass and translucent surfaces (6.2.2, obscurance/nondiffuse.h).
+  std::string nondiffuse = "reflect-sum";   // reflect-distance | reflect-sum | ambient
+  float translucent_occluder = 0.5f;        // R(Q) of a translucent occluder, as a fraction of Rave
 };
 
 struct RenderSettings {
@@ -38,6 +42,9 @@ void read_settings(const nlohmann::json& j, const std::string& path, const std::
 void read_settings(const nlohmann::json& j, const std::string& path, const std::string& file, RenderSettings& s);
 nlohmann::json to_json(const ObscuranceSettings& s);
 nlohmann::json to_json(const RenderSettings& s);
+
+// The estimator's view of the non-diffuse settings (the policy name parsed; throws InputError).
+NonDiffuseSettings nondiffuse_settings(const ObscuranceSettings& s);
 
 // Validates ranges (spp > 0, dmax > 0, names known); throws InputError naming the setting.
 void validate(const ObscuranceSettings& s);

@@ -1,6 +1,7 @@
 #include "scene/builtin_scenes.h"
 
 #include "geometry/primitives.h"
+#include "scene/demo_scenes.h"
 
 namespace obscura {
 namespace {
@@ -99,13 +100,18 @@ Scene open_plane() {
 
 }  // namespace
 
-std::vector<std::string> builtin_scene_names() { return {"cornell-box", "furnace", "open-plane"}; }
+std::vector<std::string> builtin_scene_names() {
+  std::vector<std::string> names = {"cornell-box", "furnace", "open-plane"};
+  for (const std::string& n : demo_scene_names()) names.push_back(n);
+  return names;
+}
 
 std::optional<Scene> make_builtin_scene(const std::string& name) {
   std::optional<Scene> scene;
   if (name == "cornell-box") scene = cornell_box();
   else if (name == "furnace") scene = furnace();
   else if (name == "open-plane") scene = open_plane();
+  else return make_demo_scene(name);  // the demonstration scenes of 6.2 and 4.4
   if (scene) scene->source = "builtin:" + name;
   return scene;
 }

@@ -25,6 +25,16 @@ struct Material {
   float ior = 1.5f;
   Rgb emission{0.0f};  // emitted radiance, front side only
   bool two_sided = true;  // false: back faces are black to the renderer (emission is always front only)
+  // Inner obscurances (dissertation 6.2.3, eq. 6.1) of a solid translucent material: when
+  // inner_dmax > 0 the translucent lobe shows a(P) Rave IA times the mean of
+  // gamma(d) = 1 - sqrt(d / inner_dmax) over cosine rays into the object, instead of light
+  // transmitted from the back side. `absorption` is a(P).
+  Rgb absorption{1.0f};
+  float inner_dmax = 0.0f;
+  // Alpha cut-out (leaf cards): where alpha_texture's coverage is below alpha_cutoff the surface is
+  // a hole for every ray. The texture's alpha channel is the coverage (it may be color_texture).
+  std::shared_ptr<const Texture> alpha_texture;
+  float alpha_cutoff = 0.5f;
 
   // The surface colour at a texture coordinate: `color` times the texture, before lobe fractions.
   Rgb tint(Vec2 uv) const { return color_texture ? color * color_texture->lookup(uv) : color; }
@@ -36,6 +46,8 @@ struct Material {
   }
   bool is_emissive() const { return !emission.is_black(); }
   bool is_purely_diffuse() const { return specular == 0 && transparent == 0 && translucent == 0; }
+  bool has_inner_obscurance() const { return translucent > 0 && inner_dmax > 0; }
+  bool is_alpha_cut() const { return alpha_texture != nullptr; }
 };
 
 }  // namespace obscura

@@ -292,7 +292,8 @@ class SceneReader {
   Material read_material(const json& j, const std::string& path, const std::string& name) {
     check_known_keys(j, path,
                      {"color", "texture", "diffuse", "specular", "transparent", "translucent", "specular_color",
-                      "transmission_color", "ior", "emission", "two_sided"},
+                      "transmission_color", "ior", "emission", "two_sided", "absorption", "inner_dmax", "alpha",
+                      "alpha_cutoff"},
                      file_);
     Material m;
     m.name = name;
@@ -330,6 +331,26 @@ class SceneReader {
     if (const json* v = find(j, "ior")) m.ior = positive(*v, child(path, "ior"));
     if (const json* v = find(j, "emission")) m.emission = color(*v, child(path, "emission"));
     if (const json* v = find(j, "two_sided")) m.two_sided = boolean(*v, child(path, "two_sided"));
+    if (const json* v = find(j, "absorption")) m.absorption = reflectance(*v, child(path, "absorption"));
+    if (const json* v = find(j, "inner_dmax")) m.inner_dmax = positive(*v, child(path, "inner_dmax"));
+    if (m.inner_dmax > 0 && m.translucent == 0)
+      fail(child(path, "inner_dmax"), "inner obscurances need a translucent fraction > 0");
+    if (const json* v = find(j, "alpha")) {
+      const std::string key = child(path, "alpha");
+      const std::filesystem::path file = existing_file(*v, key, "alpha texture");
+      Texture t;
+      try {
+        t = load_texture(file.string());
+      } catch (const InputError& e) {
+        fail(key, e.what());
+      }
+      if (!t.has_alpha()) fail(key, "alpha texture has no alpha channel: " + file.string());
+      m.alpha_texture = std::make_shared<const Texture>(std::move(t));
+    }
+    if (const json* v = find(j, "alpha_cutoff")) {
+      if (!m.alpha_texture) fail(child(path, "alpha_cutoff"), "alpha_cutoff needs an 'alpha' texture");
+      m.alpha_cutoff = number_in(*v, child(path, "alpha_cutoff"), 0, 1, false, false);
+    }
     return m;
   }
 

@@ -3,6 +3,7 @@ list(APPEND OBSCURA_SOURCES src/scene/mesh_import.cpp)
 list(APPEND OBSCURA_SOURCES
   src/scene/auto_camera.cpp
   src/scene/builtin_scenes.cpp
+  src/scene/demo_scenes.cpp
   src/scene/scene_json.cpp
   src/scene/scene_loader.cpp
 )

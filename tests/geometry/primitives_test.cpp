@@ -115,5 +115,38 @@ TEST(Sphere, ClosedAndClampsSegments) {
   EXPECT_TRUE(is_watertight(tiny));
 }
 
+// A cylinder of radius r and height h as a lathe (closed by its caps): watertight, facing out,
+// its volume (divergence theorem) close to pi r^2 h, normals on the front of the winding.
+TEST(Lathe, ClosedCylinderFacesOutwards) {
+  const float r = 0.5f, h = 2.0f;
+  const TriangleMesh m = make_lathe({1, 2, 3}, {{0, 0}, {r, 0}, {r, h}, {0, h}}, 256);
+  EXPECT_TRUE(is_watertight(m));
+  double volume = 0;
+  for (size_t t = 0; t < m.triangle_count(); ++t) {
+    const Vec3 a = m.positions[m.indices[3 * t]], b = m.positions[m.indices[3 * t + 1]],
+               c = m.positions[m.indices[3 * t + 2]];
+    volume += dot(a, cross(b, c)) / 6.0;
+  }
+  // The inscribed 256-gon loses a fraction 1 - sin(2pi/n) n / (2pi) ~ 1e-4 of the area.
+  EXPECT_NEAR(volume, kPi * r * r * h, 2e-4 * kPi * r * r * h);
+  EXPECT_GT(volume, 0) << "positive volume: the winding faces out";
+  expect_normals_agree_with_winding(m, -0.8f);  // averaged at the rims, so loosely
+}
+
+// A hollow profile (up the outside, down the inside) is closed, and the inner wall faces the axis.
+TEST(Lathe, HollowProfileInnerWallFacesTheAxis) {
+  const TriangleMesh m = make_lathe({0, 0, 0}, {{0, 0}, {1, 0}, {1, 1}, {0.8f, 1}, {0.8f, 0.2f}, {0, 0.2f}}, 64);
+  EXPECT_TRUE(is_watertight(m));
+  bool found_inner = false;
+  for (size_t t = 0; t < m.triangle_count(); ++t) {
+    const Vec3 c = triangle_center(m, t);
+    const float radial = std::sqrt(c.x * c.x + c.z * c.z);
+    if (radial < 0.75f || radial > 0.801f || c.y < 0.3f || c.y > 0.9f) continue;
+    found_inner = true;
+    EXPECT_LT(dot(geometric_normal(m, t), Vec3(c.x, 0, c.z) / radial), -0.9f) << "triangle " << t;
+  }
+  EXPECT_TRUE(found_inner);
+}
+
 }  // namespace
 }  // namespace obscura

@@ -1,0 +1,271 @@
+// Obscurance rays meeting non-diffuse surfaces (dissertation 6.2.2-6.2.4) against closed forms:
+// a diffuse floor under a mirror ceiling for each policy, a mixed diffuse/mirror ceiling, a
+// translucent occluder, a fully transparent pane of index 1, alpha-cut cards, and the inner
+// obscurance of a translucent slab. Tolerances: 4.5 standard errors as the estimator reports them.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "accel/embree_device.h"
+#include "accel/ray_scene.h"
+#include "geometry/primitives.h"
+#include "obscurance/estimator.h"
+#include "obscurance/inner_obscurance.h"
+#include "sampling/sampler.h"
+#include "support/closed_forms.h"
+
+namespace obscura {
+namespace {
+
+constexpr double kSigmas = 4.5;
+constexpr float kHalf = 100.0f;  // planes this wide are infinite for rays limited to dmax
+
+Material diffuse(const std::string& name, Rgb color) {
+  Material m;
+  m.name = name;
+  m.color = color;
+  return m;
+}
+
+Material mirror() {
+  Material m;
+  m.name = "mirror";
+  m.diffuse = 0;
+  m.specular = 1;
+  return m;
+}
+
+// A ceiling facing down at height h and, optionally, a floor facing up at y = 0.
+Scene ceiling_scene(float h, const Material& ceiling, std::optional<Rgb> floor) {
+  Scene s;
+  s.source = "test:ceiling";
+  const uint32_t c = s.add_material(ceiling);
+  s.objects.push_back({"ceiling", make_quad({-kHalf, h, -kHalf}, {2 * kHalf, 0, 0}, {0, 0, 2 * kHalf}), c});
+  if (floor) {
+    const uint32_t f = s.add_material(diffuse("floor", *floor));
+    s.objects.push_back({"floor", make_quad({-kHalf, 0, -kHalf}, {0, 0, 2 * kHalf}, {2 * kHalf, 0, 0}), f});
+  }
+  return s;
+}
+
+ObscuranceEstimate estimate_at_origin(const Scene& scene, NonDiffuseSettings nd, bool cb, Rgb rave,
+                                      const std::string& sampler_name = "halton", const std::string& rho = "sqrt",
+                                      float dmax = 1.25f, uint32_t rays = 1 << 14) {
+  EmbreeDevice device;
+  const RayScene rs(device, scene);
+  const auto falloff = make_falloff(rho);
+  const auto sampler = make_sampler(sampler_name, rays, 11);
+  const ObscuranceEstimator est(rs, *falloff, *sampler, dmax, cb, rave, nd);
+  return est.estimate({0, 0, 0}, {0, 1, 0}, {0, 1, 0}, 77, Dim::Obscurance);
+}
+
+void expect_w(const ObscuranceEstimate& e, Rgb exact, const std::string& what) {
+  const Rgb se = e.standard_error();
+  for (int ch = 0; ch < 3; ++ch) {
+    EXPECT_NEAR(e.w[ch], exact[ch], kSigmas * se[ch] + 1e-6) << what << " channel " << ch;
+    EXPECT_LT(se[ch], 0.01) << what << ": standard error too large for the test to fail";
+  }
+}
+
+struct MirrorCase {
+  NonDiffusePolicy policy;
+  std::string sampler;
+  bool color_bleeding;
+};
+
+class MirrorCeiling : public ::testing::TestWithParam<MirrorCase> {};
+
+// A diffuse floor (reflectivity Rf) under a mirror ceiling at height h: a ray at cos(theta) = mu
+// meets the mirror at h / mu and, reflected, the floor at 2h / mu. Policy (b) sums the segments:
+// W is the diffuse formula for a plane of reflectivity Rf at height 2h. Policy (a) keeps the first
+// segment: the formula at height h with reflectivity Rf. Policy (c): every ray gives Rave.
+TEST_P(MirrorCeiling, MatchesClosedForm) {
+  const MirrorCase c = GetParam();
+  const float h = 0.25f, dmax = 1.25f;
+  const Rgb rf(0.8f, 0.5f, 0.2f), rave(0.3f, 0.45f, 0.6f);
+  const Scene scene = ceiling_scene(h, mirror(), rf);
+  NonDiffuseSettings nd;
+  nd.policy = c.policy;
+  const ObscuranceEstimate e = estimate_at_origin(scene, nd, c.color_bleeding, rave, c.sampler);
+  Rgb exact;
+  for (int ch = 0; ch < 3; ++ch) {
+    const double open = c.color_bleeding ? rave[ch] : 1.0, r = c.color_bleeding ? rf[ch] : 1.0;
+    switch (c.policy) {
+      case NonDiffusePolicy::kReflectSum: exact[ch] = float(testing::plane_obscurance("sqrt", 2 * h, dmax, r, open)); break;
+      case NonDiffusePolicy::kReflectDistance: exact[ch] = float(testing::plane_obscurance("sqrt", h, dmax, r, open)); break;
+      case NonDiffusePolicy::kAmbient: exact[ch] = float(open); break;
+    }
+  }
+  expect_w(e, exact, nondiffuse_policy_name(c.policy));
+  if (c.policy == NonDiffusePolicy::kAmbient) {
+    EXPECT_LT(e.variance.max_component(), 1e-10f) << "every ray gives Rave (up to rounding)";
+    EXPECT_LE(e.traced, e.rays) << "policy (c) traces no extra rays";
+  } else {
+    EXPECT_GT(e.traced, e.rays) << "mirror hits are followed";
+  }
+  // The three policies must differ here, or the test could not tell them apart.
+  const double b = testing::plane_obscurance("sqrt", 2 * h, dmax, 1, 1), a = testing::plane_obscurance("sqrt", h, dmax, 1, 1);
+  EXPECT_GT(b - a, 0.1);
+}
+
+std::vector<MirrorCase> mirror_cases() {
+  std::vector<MirrorCase> cases;
+  for (NonDiffusePolicy p :
+       {NonDiffusePolicy::kReflectDistance, NonDiffusePolicy::kReflectSum, NonDiffusePolicy::kAmbient})
+    for (const char* s : {"random", "halton"})
+      for (bool cb : {false, true}) cases.push_back({p, s, cb});
+  return cases;
+}
+
+INSTANTIATE_TEST_SUITE_P(Policies, MirrorCeiling, ::testing::ValuesIn(mirror_cases()),
+                         [](const ::testing::TestParamInfo<MirrorCase>& info) {
+                           std::string name = nondiffuse_policy_name(info.param.policy);
+                           for (char& ch : name)
+                             if (ch == '-') ch = '_';
+                           return name + "_" + info.param.sampler + (info.param.color_bleeding ? "_cb" : "");
+                         });
+
+// Mixed material (6.2.4): half diffuse (colour Rc), half mirror. One lobe per hit, chosen by its
+// fraction: W = a1^2 Rave + 0.5 Rc I(a1) + 0.5 [(a2^2 - a1^2) Rave + Rf I(a2)], a1 = h/dmax,
+// a2 = 2h/dmax (policy b), and no more than one extra ray per mirror choice.
+TEST(MixedMaterial, OneLobePerHitMatchesTheMixture) {
+  const float h = 0.25f, dmax = 1.25f;
+  const Rgb rf(0.8f, 0.5f, 0.2f), rc(0.1f, 0.6f, 0.9f), rave(0.3f, 0.45f, 0.6f);
+  Material m = diffuse("half", rc);
+  m.diffuse = 0.5f;
+  m.specular = 0.5f;
+  const Scene scene = ceiling_scene(h, m, rf);
+  const ObscuranceEstimate e = estimate_at_origin(scene, {}, true, rave, "random");
+  const double a1 = h / dmax, a2 = 2 * h / dmax;
+  Rgb exact;
+  for (int ch = 0; ch < 3; ++ch)
+    exact[ch] = float(a1 * a1 * rave[ch] + 0.5 * rc[ch] * testing::plane_hit_integral("sqrt", a1) +
+                      0.5 * ((a2 * a2 - a1 * a1) * rave[ch] + rf[ch] * testing::plane_hit_integral("sqrt", a2)));
+  expect_w(e, exact, "mixed");
+  // Rays that hit the ceiling (1 - a1^2 of them) continue with probability 1/2: about
+  // rays * (1 + (1 - a1^2) / 2) traced, never twice the rays.
+  const double expected_traced = e.rays * (1 + (1 - a1 * a1) / 2);
+  EXPECT_NEAR(double(e.traced), expected_traced, 0.02 * e.rays);
+}
+
+// A translucent occluder: R(Q) = k Rave, rho = 1, for k = 0 (black) and 1 (Rave).
+TEST(TranslucentOccluder, GivesAFractionOfRave) {
+  const float h = 0.5f, dmax = 1.25f;
+  Material m = diffuse("wax", Rgb(0.9f));
+  m.diffuse = 0;
+  m.translucent = 1;
+  const Scene scene = ceiling_scene(h, m, std::nullopt);
+  const Rgb rave(0.3f, 0.45f, 0.6f);
+  const double a = h / dmax;
+  for (float k : {0.0f, 0.25f, 1.0f}) {
+    NonDiffuseSettings nd;
+    nd.translucent_occluder = k;
+    const ObscuranceEstimate e = estimate_at_origin(scene, nd, true, rave, "random");
+    Rgb exact;
+    for (int ch = 0; ch < 3; ++ch) exact[ch] = float(a * a * rave[ch] + (1 - a * a) * k * rave[ch]);
+    expect_w(e, exact, "k=" + std::to_string(k));
+  }
+}
+
+// A pane of index 1 (no Fresnel reflection, no bending) between the point and a diffuse wall:
+// under policy (b) the segments sum to the distance to the wall, so W is the wall's W, ray for ray.
+TEST(TransparentPane, IndexOneLeavesWUnchanged) {
+  const float h = 0.5f, dmax = 1.25f;
+  const Rgb rw(0.7f, 0.4f, 0.1f), rave(0.3f, 0.45f, 0.6f);
+  Scene wall_only = ceiling_scene(h, diffuse("wall", rw), std::nullopt);
+  Scene with_pane = ceiling_scene(h, diffuse("wall", rw), std::nullopt);
+  Material pane;
+  pane.name = "pane";
+  pane.diffuse = 0;
+  pane.transparent = 1;
+  pane.ior = 1.0f;
+  const uint32_t p = with_pane.add_material(pane);
+  // Both faces: the pane is a thin closed slab, entered and left.
+  with_pane.objects.push_back(
+      {"pane_lower", make_quad({-kHalf, 0.2f, -kHalf}, {2 * kHalf, 0, 0}, {0, 0, 2 * kHalf}), p});
+  with_pane.objects.push_back(
+      {"pane_upper", make_quad({-kHalf, 0.21f, -kHalf}, {0, 0, 2 * kHalf}, {2 * kHalf, 0, 0}), p});
+  for (bool cb : {false, true}) {
+    const ObscuranceEstimate a = estimate_at_origin(wall_only, {}, cb, rave, "halton");
+    const ObscuranceEstimate b = estimate_at_origin(with_pane, {}, cb, rave, "halton");
+    for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(b.w[ch], a.w[ch], 2e-4) << "cb=" << cb << " channel " << ch;
+    EXPECT_GT(b.traced, a.traced) << "the pane must actually be crossed";
+    Rgb exact;
+    for (int ch = 0; ch < 3; ++ch)
+      exact[ch] = float(testing::plane_obscurance("sqrt", h, dmax, cb ? rw[ch] : 1.0, cb ? rave[ch] : 1.0));
+    expect_w(b, exact, "pane");
+  }
+  // With ior 1.5 the pane reflects some rays back down (Fresnel): W changes, so the test can fail.
+  with_pane.materials[p].ior = 1.5f;
+  const ObscuranceEstimate a = estimate_at_origin(wall_only, {}, true, rave, "halton");
+  const ObscuranceEstimate b = estimate_at_origin(with_pane, {}, true, rave, "halton");
+  EXPECT_GT(std::fabs(b.w.r - a.w.r), 1e-3);
+}
+
+// A card whose alpha is 0 everywhere occludes nothing (W = Rave, or 1), for closest-hit and
+// any-hit queries alike; with alpha 1 it is an ordinary plane.
+TEST(AlphaCutCard, TransparentCardOccludesNothing) {
+  const float h = 0.3f, dmax = 1.25f;
+  const Rgb rave(0.3f, 0.45f, 0.6f), rc(0.5f);
+  for (float alpha : {0.0f, 1.0f}) {
+    Material card = diffuse("card", rc);
+    card.alpha_texture = std::make_shared<const Texture>(2, 2, std::vector<Rgb>(4, Rgb(1.0f)), std::vector<float>(4, alpha));
+    const Scene scene = ceiling_scene(h, card, std::nullopt);
+    for (const char* rho : {"sqrt", "step"}) {
+      for (bool cb : {false, true}) {
+        const ObscuranceEstimate e = estimate_at_origin(scene, {}, cb, rave, "random", rho);
+        Rgb exact;
+        for (int ch = 0; ch < 3; ++ch) {
+          const double open = cb ? rave[ch] : 1.0;
+          exact[ch] = alpha == 0 ? float(open) : float(testing::plane_obscurance(rho, h, dmax, cb ? rc[ch] : 1.0, open));
+        }
+        if (alpha == 0) {
+          EXPECT_EQ(e.w, exact) << rho << " cb=" << cb;
+        } else {
+          expect_w(e, exact, std::string("opaque card ") + rho);
+        }
+      }
+    }
+    EmbreeDevice device;
+    const RayScene rs(device, scene);
+    Hit hit;
+    const Ray up{{0, 0, 0}, {0, 1, 0}};
+    EXPECT_EQ(rs.intersect(up, &hit), alpha != 0);
+    EXPECT_EQ(rs.occluded(up), alpha != 0);
+  }
+}
+
+// Inner obscurance (eq. 6.1) at a point on one face of an infinite slab of thickness t, looking in:
+// a cosine ray at mu meets the other face at t / mu, so with b = t / dmax_m and u = mu^2,
+// G = integral_{b^2}^1 (1 - sqrt(b / sqrt(u))) du = 1 + b^2 / 3 - (4/3) sqrt(b); 0 once t >= dmax_m.
+TEST(InnerObscurance, SlabMatchesClosedForm) {
+  const float inner_dmax = 1.0f;
+  for (float t : {0.1f, 0.3f, 0.6f, 1.5f}) {
+    Scene s;
+    s.source = "test:slab";
+    Material wax = diffuse("wax", Rgb(0.9f));
+    wax.diffuse = 0;
+    wax.translucent = 1;
+    wax.inner_dmax = inner_dmax;
+    const uint32_t m = s.add_material(wax);
+    s.objects.push_back({"slab", make_box({-kHalf, 0, -kHalf}, {kHalf, t, kHalf}), m});
+    EmbreeDevice device;
+    const RayScene rs(device, s);
+    for (const char* name : {"random", "halton"}) {
+      const auto sampler = make_sampler(name, 1 << 14, 5);
+      // On the bottom face, whose inside is +y.
+      const InnerObscuranceEstimate e =
+          estimate_inner_obscurance(rs, *sampler, {0, 0, 0}, {0, 1, 0}, {0, 1, 0}, inner_dmax, 9, Dim::Obscurance);
+      const double b = t / inner_dmax;
+      const double exact = b >= 1 ? 0.0 : 1 + b * b / 3 - 4.0 / 3.0 * std::sqrt(b);
+      EXPECT_NEAR(e.g, exact, kSigmas * e.standard_error() + 1e-6) << "t=" << t << " " << name;
+      EXPECT_LT(e.standard_error(), 0.01);
+    }
+  }
+  // Thin parts glow more than thick ones.
+  EXPECT_GT(1 + 0.01 / 3 - 4.0 / 3.0 * std::sqrt(0.1), 1 + 0.09 / 3 - 4.0 / 3.0 * std::sqrt(0.3));
+}
+
+}  // namespace
+}  // namespace obscura
