@@ -59,6 +59,13 @@ void EstimatorOptions::add_to(CLI::App& app) {
   app.add_option("--translucent-occluder", translucent_occluder,
                  "R(Q) of a translucent occluder as a fraction of Rave, 0 (black) to 1 (Rave); default 0.5")
       ->check(CLI::Range(0.0f, 1.0f));
+  app.add_option("--ambient", ambient, "Ambient term (4.6): analytic (eq. 3.3/4.2, default) or lightshot")
+      ->check(CLI::IsMember({"analytic", "lightshot"}));
+  app.add_option("--lightshot-paths", lightshot_paths, "Light paths shot for --ambient lightshot / --expand-direct (default 100000)")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--expand-direct", expand_direct,
+               "Important secondary reflectors (4.4): virtual point lights from light-shot first hits, within dmax");
+  app.add_option("--vpls", vpls, "Virtual point lights for --expand-direct (default 256)")->check(CLI::PositiveNumber);
 }
 
 void EstimatorOptions::apply(ObscuranceSettings& obscurance, RenderSettings& render) const {
@@ -71,6 +78,10 @@ void EstimatorOptions::apply(ObscuranceSettings& obscurance, RenderSettings& ren
   if (average_reflectivity) obscurance.average_reflectivity = parse_rgb(*average_reflectivity, "--average-reflectivity");
   if (nondiffuse) obscurance.nondiffuse = *nondiffuse;
   if (translucent_occluder) obscurance.translucent_occluder = *translucent_occluder;
+  if (ambient) obscurance.ambient = *ambient;
+  if (lightshot_paths) obscurance.lightshot_paths = *lightshot_paths;
+  if (expand_direct) obscurance.expand_direct = true;
+  if (vpls) obscurance.vpls = *vpls;
 }
 
 }  // namespace obscura::cli

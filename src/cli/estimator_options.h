@@ -18,6 +18,9 @@ struct EstimatorOptions {
   std::optional<uint64_t> seed;
   std::optional<std::string> nondiffuse;
   std::optional<float> translucent_occluder;
+  std::optional<std::string> ambient;
+  std::optional<uint32_t> lightshot_paths, vpls;
+  bool expand_direct = false;
 
   void add_to(CLI::App& app);
   // Overrides the fields of `obscurance` / `render` that were given on the command line.

@@ -3,7 +3,10 @@
 
 #include "cli/commands.h"
 #include "cli/scene_setup.h"
+#include "accel/embree_device.h"
+#include "accel/ray_scene.h"
 #include "core/json_values.h"
+#include "render/light_shooting.h"
 #include "obscurance/ambient.h"
 #include "render/render_job.h"
 
@@ -14,6 +17,7 @@ namespace {
 struct InfoOptions {
   std::string scene;
   bool json = false;
+  uint32_t lightshot_paths = 100000;
 };
 
 int run_info(const InfoOptions& o) {
@@ -39,7 +43,11 @@ int run_info(const InfoOptions& o) {
                          {"triangles", use[i]}});
   }
   const AmbientTerm with_cb = compute_ambient(scene, true), without_cb = compute_ambient(scene, false);
-  const nlohmann::json info = {
+  // Light shooting (4.6) beside the analytic eq. 3.3 / 4.2 estimate.
+  EmbreeDevice device;
+  const RayScene ray_scene(device, scene);
+  const LightShotAmbient shot = shoot_from_lights(ray_scene, o.lightshot_paths, 0, 0);
+  nlohmann::json info = {
       {"scene", scene.source},
       {"objects", scene.objects.size()},
       {"triangles", scene.triangle_count()},
@@ -53,6 +61,7 @@ int run_info(const InfoOptions& o) {
       {"IA", {{"color_bleeding", to_json_array(with_cb.ambient_intensity)},
               {"no_color_bleeding", to_json_array(without_cb.ambient_intensity)}}},
       {"default_dmax", default_dmax(bounds)},
+      {"lightshot", to_json(shot)},
       {"warnings", scene.warnings.summary()}};
   if (o.json) {
     std::printf("%s\n", info.dump(2).c_str());
@@ -79,6 +88,16 @@ int run_info(const InfoOptions& o) {
   std::printf("IA           (%.4f %.4f %.4f) with colour bleeding, (%.4f %.4f %.4f) without\n",
               with_cb.ambient_intensity.r, with_cb.ambient_intensity.g, with_cb.ambient_intensity.b,
               without_cb.ambient_intensity.r, without_cb.ambient_intensity.g, without_cb.ambient_intensity.b);
+  if (shot.valid()) {
+    std::printf("light shot   %u paths: Rave (%.4f %.4f %.4f), IA (%.4f %.4f %.4f) with colour bleeding, "
+                "(%.4f %.4f %.4f) without; area reached %.6g of %.6g\n",
+                shot.paths, shot.average_reflectivity.r, shot.average_reflectivity.g, shot.average_reflectivity.b,
+                shot.ambient_intensity.r, shot.ambient_intensity.g, shot.ambient_intensity.b,
+                shot.ambient_intensity_no_color_bleeding.r, shot.ambient_intensity_no_color_bleeding.g,
+                shot.ambient_intensity_no_color_bleeding.b, shot.area_reached, shot.total_area);
+  } else {
+    std::printf("light shot   no light reached any surface\n");
+  }
   std::printf("default dmax %.4g\n", default_dmax(bounds));
   return 0;
 }
@@ -90,6 +109,8 @@ Command add_info_command(CLI::App& app) {
   CLI::App* c = app.add_subcommand("info", "Print a scene's triangles, bounds, materials, lights, Rave and IA");
   c->add_option("scene", o->scene, "Scene: builtin:NAME, a .json scene, or a mesh file")->required();
   c->add_flag("--json", o->json, "Print JSON");
+  c->add_option("--lightshot-paths", o->lightshot_paths, "Light paths for the light-shot ambient term (default 100000)")
+      ->check(CLI::PositiveNumber);
   return [o] { return run_info(*o); };
 }
 

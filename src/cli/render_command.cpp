@@ -78,7 +78,7 @@ int run_render(const RenderOptions& o) {
     if (png) write_png(out, result.image, o.png_aov, ToneMap{o.exposure});
     else write_image(out, result.image, ToneMap{o.exposure});
   }
-  const AmbientTerm ambient = resolve_ambient(loaded.scene, obscurance);
+  const AmbientTerm analytic = resolve_ambient(loaded.scene, obscurance);
   const float dmax = obscurance.dmax ? *obscurance.dmax : default_dmax(scene.bounds());
   const double mrays = result.rays.total() / result.seconds / 1e6;
   std::fprintf(stderr,
@@ -95,7 +95,7 @@ int run_render(const RenderOptions& o) {
     std::fprintf(stderr, "obscura: warning: %llu samples were NaN or infinite and were left out\n",
                  static_cast<unsigned long long>(result.dropped_samples));
   if (!o.stats_json.empty()) {
-    const nlohmann::json stats = {
+    nlohmann::json stats = {
         {"scene", loaded.scene.source},
         {"seconds", result.seconds},
         {"build_seconds", scene.build_seconds()},
@@ -103,11 +103,15 @@ int run_render(const RenderOptions& o) {
         {"mrays_per_s", mrays},
         {"triangles", loaded.scene.triangle_count()},
         {"dmax", dmax},
-        {"Rave", to_json_array(ambient.average_reflectivity)},
-        {"IA", to_json_array(ambient.ambient_intensity)},
+        {"Rave", to_json_array(result.average_reflectivity)},
+        {"IA", to_json_array(result.ambient_intensity)},
+        {"ambient", obscurance.ambient},
+        {"analytic", {{"Rave", to_json_array(analytic.average_reflectivity)},
+                      {"IA", to_json_array(analytic.ambient_intensity)}, {"total_area", analytic.total_area}}},
         {"dropped_samples", result.dropped_samples},
         {"outputs", outputs},
         {"settings", {{"render", to_json(render)}, {"obscurance", to_json(obscurance)}}}};
+    if (result.lightshot) stats["lightshot"] = to_json(*result.lightshot);
     write_file_atomically(o.stats_json, stats.dump(2) + "\n");
   }
   return 0;

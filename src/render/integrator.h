@@ -8,6 +8,7 @@
 
 #include "accel/ray_scene.h"
 #include "render/light_set.h"
+#include "render/light_shooting.h"
 #include "render/ray_counts.h"
 #include "render/settings.h"
 
@@ -22,6 +23,7 @@ struct IntegratorInputs {
   float dmax;                  // resolved: given, or from the scene's bounds
   Rgb average_reflectivity;    // Rave, computed or given
   Rgb ambient_intensity;       // IA, computed or given
+  const std::vector<VirtualPointLight>* vpls = nullptr;  // --expand-direct (4.4), else null
 };
 
 class Integrator {

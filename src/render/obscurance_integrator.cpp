@@ -1,5 +1,8 @@
 #include "render/obscurance_integrator.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "geometry/dielectric.h"
 #include "obscurance/inner_obscurance.h"
 #include "sampling/hash.h"
@@ -20,6 +23,26 @@ ObscuranceIntegrator::ObscuranceIntegrator(const IntegratorInputs& inputs)
                                                         inputs.obscurance.color_bleeding,
                                                         inputs.average_reflectivity,
                                                         nondiffuse_settings(inputs.obscurance))) {}
+
+Rgb ObscuranceIntegrator::expanded_direct(Vec3 p, Vec3 ng, Vec3 ns, Rgb r, RayCounts& counts) const {
+  // Radiance R / pi * sum of Phi_v cos_p cos_v / d^2, with d^2 clamped at (dmax / 10)^2 so that
+  // points next to a VPL do not spike (the usual instant-radiosity bias), and VPLs beyond dmax
+  // left to the ambient term.
+  const float dmax2 = in_.dmax * in_.dmax, clamp2 = dmax2 * 0.01f;
+  Rgb sum(0.0f);
+  for (const VirtualPointLight& v : *in_.vpls) {
+    const Vec3 d = v.position - p;
+    const float dist2 = dot(d, d);
+    if (!(dist2 < dmax2) || dist2 == 0) continue;
+    const Vec3 dir = d / std::sqrt(dist2);
+    const float cos_p = dot(ns, dir), cos_v = -dot(v.normal, dir);
+    if (cos_p <= 0 || cos_v <= 0 || dot(ng, dir) <= 0) continue;
+    ++counts.shadow;
+    if (in_.scene.occluded(spawn_ray_to(p, ng, offset_origin(v.position, v.normal)))) continue;
+    sum += v.power * (cos_p * cos_v / std::max(dist2, clamp2));
+  }
+  return r * sum * (1.0f / 3.14159265f);
+}
 
 void ObscuranceIntegrator::trace(const Ray& camera_ray, uint64_t pixel, uint32_t sample, Rgb* aovs,
                                  RayCounts& counts) const {
@@ -66,7 +89,8 @@ void ObscuranceIntegrator::trace(const Ray& camera_ray, uint64_t pixel, uint32_t
       const Rgb direct = in_.lights.direct_lambert(sp.position, ng, ns, r, u_select, u_light, false, 1.0f, counts);
       const ObscuranceEstimate w = estimator_->estimate(sp.position, ng, ns, element, Dim::Obscurance);
       counts.obscurance += w.traced;
-      const Rgb indirect = r * in_.ambient_intensity * w.w;
+      Rgb indirect = r * in_.ambient_intensity * w.w;
+      if (in_.vpls) indirect += expanded_direct(sp.position, ng, ns, r, counts);
       light += direct + indirect;
       if (primary && side == 0) {
         aovs[kObscurance] += w.w;

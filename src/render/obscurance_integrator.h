@@ -19,6 +19,9 @@ class ObscuranceIntegrator final : public Integrator {
   void trace(const Ray& camera_ray, uint64_t pixel, uint32_t sample, Rgb* aovs, RayCounts& counts) const override;
 
  private:
+  // Light from the important secondary reflectors (4.4): the virtual point lights within dmax.
+  Rgb expanded_direct(Vec3 p, Vec3 ng, Vec3 ns, Rgb r, RayCounts& counts) const;
+
   IntegratorInputs in_;
   std::unique_ptr<Sampler> pixel_sampler_, obscurance_sampler_, inner_sampler_;
   std::unique_ptr<Falloff> falloff_;

@@ -11,6 +11,7 @@
 #include "render/integrator.h"
 #include "render/light_set.h"
 #include "render/pinhole_camera.h"
+#include "sampling/hash.h"
 #include "sampling/sampler.h"
 
 namespace obscura {
@@ -35,25 +36,44 @@ AmbientTerm resolve_ambient(const Scene& scene, const ObscuranceSettings& settin
   return a;
 }
 
+AmbientTerm resolve_ambient(const RayScene& scene, const ObscuranceSettings& settings, uint64_t seed,
+                            std::optional<LightShotAmbient>* shot) {
+  AmbientTerm a = resolve_ambient(scene.scene(), settings);
+  shot->reset();
+  if (settings.ambient != "lightshot" && !settings.expand_direct) return a;
+  *shot = shoot_from_lights(scene, settings.lightshot_paths, hash_combine(seed, 0x4c53), settings.vpls);
+  if (settings.ambient == "lightshot" && (*shot)->valid()) {
+    if (!settings.average_reflectivity) a.average_reflectivity = (*shot)->average_reflectivity;
+    if (!settings.ambient_intensity)
+      a.ambient_intensity = settings.color_bleeding ? (*shot)->ambient_intensity
+                                                    : (*shot)->ambient_intensity_no_color_bleeding;
+  }
+  if (!settings.expand_direct) (*shot)->vpls.clear();
+  return a;
+}
+
 RenderResult render_image(const RayScene& scene, const Camera& camera, const RenderSettings& render,
                           const ObscuranceSettings& obscurance, Progress* progress) {
   validate(render);
   validate(obscurance);
   const auto start = std::chrono::steady_clock::now();
   const LightSet lights(scene);
-  const AmbientTerm ambient = resolve_ambient(scene.scene(), obscurance);
+  RenderResult result;
+  const AmbientTerm ambient = resolve_ambient(scene, obscurance, render.seed, &result.lightshot);
+  result.average_reflectivity = ambient.average_reflectivity;
+  result.ambient_intensity = ambient.ambient_intensity;
   const IntegratorInputs inputs{scene,
                                 lights,
                                 render,
                                 obscurance,
                                 obscurance.dmax ? *obscurance.dmax : default_dmax(scene.bounds()),
                                 ambient.average_reflectivity,
-                                ambient.ambient_intensity};
+                                ambient.ambient_intensity,
+                                obscurance.expand_direct && result.lightshot ? &result.lightshot->vpls : nullptr};
   const auto integrator = make_integrator(render.integrator, inputs);
   const auto pixel_sampler = make_sampler(render.sampler, render.spp, render.seed);
   const PinholeCamera pinhole(camera, render.width, render.height);
 
-  RenderResult result;
   result.image = Image(static_cast<int>(render.width), static_cast<int>(render.height));
   const std::vector<std::string> aov_names = integrator->aov_names();
   for (const std::string& name : aov_names) result.image.add_layer(name);

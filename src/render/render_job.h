@@ -9,6 +9,7 @@
 #include "core/progress.h"
 #include "image/image.h"
 #include "obscurance/ambient.h"
+#include "render/light_shooting.h"
 #include "render/ray_counts.h"
 #include "render/settings.h"
 
@@ -19,6 +20,8 @@ struct RenderResult {
   RayCounts rays;
   double seconds = 0;
   uint64_t dropped_samples = 0;  // samples whose value was NaN or infinite, left out of the average
+  Rgb average_reflectivity, ambient_intensity;  // the ambient term used
+  std::optional<LightShotAmbient> lightshot;    // when light shooting ran (--ambient lightshot, --expand-direct)
 };
 
 // dmax used when the user gives none: 0.4 of the scene's largest extent (the dissertation finds a
@@ -28,6 +31,10 @@ float default_dmax(const Bounds3& bounds);
 // Rave and IA as the render will use them: computed from the scene (eq. 3.3/3.4/4.2) unless the
 // settings override them.
 AmbientTerm resolve_ambient(const Scene& scene, const ObscuranceSettings& settings);
+// The same with light shooting where the settings ask for it (`shot` receives the light-shot
+// estimates, and keeps the virtual point lights when expand_direct is on).
+AmbientTerm resolve_ambient(const RayScene& scene, const ObscuranceSettings& settings, uint64_t seed,
+                            std::optional<LightShotAmbient>* shot);
 
 // Renders `scene` from `camera`. `progress` may be null; if its cancel flag is set the job stops
 // and throws Cancelled.

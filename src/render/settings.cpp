@@ -40,7 +40,7 @@ Rgb get_rgb(const nlohmann::json& j, const std::string& key, const std::string& 
 void read_settings(const nlohmann::json& j, const std::string& path, const std::string& file, ObscuranceSettings& s) {
   check_known_keys(j, path,
                    {"rays", "dmax", "rho", "color_bleeding", "average_reflectivity", "ambient_intensity", "nondiffuse",
-                    "translucent_occluder"},
+                    "translucent_occluder", "ambient", "lightshot_paths", "expand_direct", "vpls"},
                    file);
   if (j.contains("rays")) s.rays = get<uint32_t>(j, "rays", path, file);
   if (j.contains("dmax")) s.dmax = get<float>(j, "dmax", path, file);
@@ -50,6 +50,10 @@ void read_settings(const nlohmann::json& j, const std::string& path, const std::
   if (j.contains("ambient_intensity")) s.ambient_intensity = get_rgb(j, "ambient_intensity", path, file);
   if (j.contains("nondiffuse")) s.nondiffuse = get<std::string>(j, "nondiffuse", path, file);
   if (j.contains("translucent_occluder")) s.translucent_occluder = get<float>(j, "translucent_occluder", path, file);
+  if (j.contains("ambient")) s.ambient = get<std::string>(j, "ambient", path, file);
+  if (j.contains("lightshot_paths")) s.lightshot_paths = get<uint32_t>(j, "lightshot_paths", path, file);
+  if (j.contains("expand_direct")) s.expand_direct = get<bool>(j, "expand_direct", path, file);
+  if (j.contains("vpls")) s.vpls = get<uint32_t>(j, "vpls", path, file);
 }
 
 void read_settings(const nlohmann::json& j, const std::string& path, const std::string& file, RenderSettings& s) {
@@ -76,6 +80,10 @@ nlohmann::json to_json(const ObscuranceSettings& s) {
   if (s.ambient_intensity) j["ambient_intensity"] = to_json_array(*s.ambient_intensity);
   j["nondiffuse"] = s.nondiffuse;
   j["translucent_occluder"] = s.translucent_occluder;
+  j["ambient"] = s.ambient;
+  j["lightshot_paths"] = s.lightshot_paths;
+  j["expand_direct"] = s.expand_direct;
+  j["vpls"] = s.vpls;
   return j;
 }
 
@@ -100,6 +108,10 @@ void validate(const ObscuranceSettings& s) {
   parse_nondiffuse_policy(s.nondiffuse);  // likewise
   if (!(s.translucent_occluder >= 0 && s.translucent_occluder <= 1))
     throw InputError("", "translucent_occluder", "must be in [0, 1] (0 = black, 1 = Rave)");
+  if (s.ambient != "analytic" && s.ambient != "lightshot")
+    throw InputError("", "ambient", "unknown ambient term '" + s.ambient + "' (choose analytic, lightshot)");
+  if (s.lightshot_paths == 0) throw InputError("", "lightshot_paths", "must be at least 1");
+  if (s.vpls == 0) throw InputError("", "vpls", "must be at least 1");
 }
 
 void validate(const RenderSettings& s) {

@@ -23,6 +23,14 @@ struct ObscuranceSettings {
   // Obscurance rays meeting mirrors, glass and translucent surfaces (6.2.2, obscurance/nondiffuse.h).
   std::string nondiffuse = "reflect-sum";   // reflect-distance | reflect-sum | ambient
   float translucent_occluder = 0.5f;        // R(Q) of a translucent occluder, as a fraction of Rave
+  // The ambient term (4.6): "analytic" (eq. 3.3/3.4/4.2 from areas) or "lightshot" (shot from the
+  // lights, render/light_shooting.h); explicit Rave / IA overrides win over both.
+  std::string ambient = "analytic";
+  uint32_t lightshot_paths = 100000;
+  // Important secondary reflectors (4.4): virtual point lights from the light-shot first hits,
+  // each lighting diffuse points within dmax (obscurance integrator only).
+  bool expand_direct = false;
+  uint32_t vpls = 256;
 };
 
 struct RenderSettings {

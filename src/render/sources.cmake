@@ -2,6 +2,7 @@ list(APPEND OBSCURA_SOURCES
   src/render/ao_integrator.cpp
   src/render/integrator.cpp
   src/render/light_set.cpp
+  src/render/light_shooting.cpp
   src/render/obscurance_integrator.cpp
   src/render/path_tracer.cpp
   src/render/render_job.cpp

@@ -191,13 +191,13 @@ Scene plant() {
   return s;
 }
 
-// The Cornell box with the lamp 0.13 m from the red wall (x ~ 0.55), facing it, at mid height.
+// The Cornell box with the lamp 0.1 m from the red wall (x ~ 0.55), facing it, beside the tall block.
 Scene cornell_aimed() {
   Scene s = *make_builtin_scene("cornell-box");
   for (SceneObject& o : s.objects) {
     if (o.name != "light") continue;
     // cross(edge_u, edge_v) = +x: towards the red wall.
-    o.mesh = make_quad({0.42f, 0.22f, 0.22f}, {0, 0.13f, 0}, {0, 0, 0.105f});
+    o.mesh = make_quad({0.45f, 0.2f, 0.1f}, {0, 0.13f, 0}, {0, 0, 0.105f});
   }
   return s;
 }
