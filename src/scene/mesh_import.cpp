@@ -2,6 +2,7 @@
 // and textures, and cleans every mesh before it joins the scene.
 #include "scene/mesh_import.h"
 
+#include <assimp/GltfMaterial.h>
 #include <assimp/material.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -20,6 +21,7 @@
 #include <utility>
 
 #include "core/error.h"
+#include "image/tone_map.h"
 
 namespace obscura {
 namespace {
@@ -181,6 +183,37 @@ class TextureLoader {
   std::map<std::string, std::shared_ptr<const Texture>> cache_;  // by resolved path or "*index"
 };
 
+// A coverage texture from a grey opacity map (OBJ `map_d` without an alpha channel): coverage is the
+// encoded grey level, read back at the texel centres.
+std::shared_ptr<const Texture> coverage_from_grey(const Texture& t) {
+  const int w = t.width(), h = t.height();
+  std::vector<Rgb> texels(size_t(w) * h, Rgb(1.0f));
+  std::vector<float> alpha(size_t(w) * h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const Rgb c = t.lookup({(x + 0.5f) / w, 1.0f - (y + 0.5f) / h});  // row 0 is the top: v = 1
+      const float grey = (linear_to_srgb(c.r) + linear_to_srgb(c.g) + linear_to_srgb(c.b)) / 3.0f;
+      alpha[size_t(y) * w + x] = std::clamp(grey, 0.0f, 1.0f);
+    }
+  return std::make_shared<const Texture>(w, h, std::move(texels), std::move(alpha));
+}
+
+// Alpha cut-outs: OBJ `map_d` (an opacity texture, its alpha channel or else its grey level) and
+// glTF `alphaMode: MASK` (the base colour texture's alpha, `alphaCutoff`, default 0.5).
+void convert_alpha(const aiMaterial& m, TextureLoader& textures, Material& out) {
+  aiString path;
+  if (m.GetTextureCount(aiTextureType_OPACITY) > 0 && m.GetTexture(aiTextureType_OPACITY, 0, &path) == AI_SUCCESS)
+    if (const auto t = textures.get(path.C_Str())) out.alpha_texture = t->has_alpha() ? t : coverage_from_grey(*t);
+  aiString mode;
+  if (m.Get(AI_MATKEY_GLTF_ALPHAMODE, mode) == AI_SUCCESS && std::string(mode.C_Str()) == "MASK" &&
+      out.color_texture && out.color_texture->has_alpha()) {
+    out.alpha_texture = out.color_texture;
+    float cutoff = 0.5f;
+    if (m.Get(AI_MATKEY_GLTF_ALPHACUTOFF, cutoff) == AI_SUCCESS && std::isfinite(cutoff))
+      out.alpha_cutoff = std::clamp(cutoff, 0.0f, 1.0f);
+  }
+}
+
 Material convert_material(const aiMaterial& m, unsigned index, float emissive_strength, TextureLoader& textures) {
   Material out;
   aiString name;
@@ -196,6 +229,7 @@ Material convert_material(const aiMaterial& m, unsigned index, float emissive_st
       break;
     }
   }
+  convert_alpha(m, textures, out);
 
   aiColor4D emissive(0, 0, 0, 1);
   float strength = emissive_strength;

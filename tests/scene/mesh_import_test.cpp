@@ -229,6 +229,33 @@ TEST_F(MeshImportTest, ObjTextureLoadedOncePerFile) {
   EXPECT_TRUE(scene.warnings.empty()) << warnings_text(scene);
 }
 
+// OBJ map_d without an alpha channel: the grey level is the coverage. The BMP's bottom-right texel is
+// white (coverage 1); red, green and blue have a grey level of 1/3.
+TEST_F(MeshImportTest, ObjMapDBecomesAnAlphaCutout) {
+  write("mask.bmp", as_string(tiny_bmp()));
+  write("leaf.mtl", "newmtl leaf\nKd 0.2 0.6 0.1\nmap_d mask.bmp\n");
+  const std::string obj = write("leaf.obj", "mtllib leaf.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+                                            "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nusemtl leaf\nf 1/1 2/2 3/3 4/4\n");
+  Scene scene;
+  import_mesh_file(obj, {}, scene);
+  ASSERT_EQ(scene.materials.size(), 1u);
+  const Material& m = scene.materials[0];
+  ASSERT_TRUE(m.alpha_texture);
+  EXPECT_NEAR(m.alpha_texture->alpha({0.75f, 0.25f}), 1.0f, 1e-3);
+  EXPECT_NEAR(m.alpha_texture->alpha({0.25f, 0.75f}), 1.0f / 3, 2e-3);
+  EXPECT_FLOAT_EQ(m.alpha_cutoff, 0.5f);
+  EXPECT_EQ(m.transparent, 0.0f) << "map_d alone is a cut-out, not glass";
+}
+
+// A material without map_d or MASK has no cut-out.
+TEST_F(MeshImportTest, NoAlphaCutoutByDefault) {
+  write("quad.mtl", kQuadMtl);
+  Scene scene;
+  import_mesh_file(write("quad.obj", kQuadObj), {}, scene);
+  ASSERT_EQ(scene.materials.size(), 1u);
+  EXPECT_FALSE(scene.materials[0].alpha_texture);
+}
+
 TEST_F(MeshImportTest, WindowsStyleTexturePathsResolved) {
   fs::create_directories(dir_ / "maps");
   write("maps/wood.bmp", as_string(tiny_bmp()));
@@ -273,6 +300,57 @@ TEST_F(MeshImportTest, GltfEmbeddedImageDecoded) {
   ASSERT_TRUE(scene.materials[0].color_texture) << warnings_text(scene);
   EXPECT_EQ(scene.materials[0].color_texture->width(), 2);
   EXPECT_TRUE(scene.warnings.empty()) << warnings_text(scene);
+}
+
+// A 2x2 32-bit BMP with alpha: opaque red top-left and white bottom-right, the others alpha 0.
+std::vector<uint8_t> tiny_bmp_rgba() {
+  std::vector<uint8_t> b(70, 0);
+  const auto put32 = [&](size_t at, uint32_t v) {
+    for (int i = 0; i < 4; ++i) b[at + i] = uint8_t(v >> (8 * i));
+  };
+  b[0] = 'B', b[1] = 'M';
+  put32(2, 70), put32(10, 54), put32(14, 40), put32(18, 2), put32(22, 2);
+  b[26] = 1, b[28] = 32;
+  put32(34, 16);
+  const uint8_t rows[2][8] = {{255, 0, 0, 0, 255, 255, 255, 255}, {0, 0, 255, 255, 0, 255, 0, 0}};  // BGRA, bottom first
+  for (int r = 0; r < 2; ++r) std::memcpy(&b[54 + 8 * r], rows[r], 8);
+  return b;
+}
+
+TEST_F(MeshImportTest, GltfAlphaMaskUsesBaseColourAlphaAndCutoff) {
+  const float positions[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  std::vector<uint8_t> buffer(sizeof positions);
+  std::memcpy(buffer.data(), positions, sizeof positions);
+  const std::string json = R"({
+  "asset": {"version": "2.0"},
+  "scene": 0,
+  "scenes": [{"nodes": [0]}],
+  "nodes": [{"mesh": 0}],
+  "meshes": [{"name": "leaf", "primitives": [{"attributes": {"POSITION": 0}, "material": 0}]}],
+  "materials": [{"name": "leaf", "alphaMode": "MASK", "alphaCutoff": 0.3,
+                 "pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}],
+  "textures": [{"source": 0}],
+  "images": [{"uri": "data:image/bmp;base64,)" +
+                           base64(tiny_bmp_rgba()) + R"("}],
+  "buffers": [{"byteLength": 36, "uri": "data:application/octet-stream;base64,)" +
+                           base64(buffer) + R"("}],
+  "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36}],
+  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]}]
+})";
+  Scene scene;
+  import_mesh_file(write("leaf.gltf", json), {}, scene);
+  ASSERT_EQ(scene.materials.size(), 1u);
+  const Material& m = scene.materials[0];
+  ASSERT_TRUE(m.color_texture) << warnings_text(scene);
+  ASSERT_TRUE(m.color_texture->has_alpha());
+  EXPECT_EQ(m.alpha_texture, m.color_texture);
+  EXPECT_FLOAT_EQ(m.alpha_cutoff, 0.3f);
+  // The same material without MASK (OPAQUE, the default) is no cut-out.
+  std::string opaque = json;
+  opaque.replace(opaque.find(R"("alphaMode": "MASK", )"), std::string(R"("alphaMode": "MASK", )").size(), "");
+  Scene scene2;
+  import_mesh_file(write("opaque.gltf", opaque), {}, scene2);
+  EXPECT_FALSE(scene2.materials.at(0).alpha_texture);
 }
 
 // The image's top-left texel is red. glTF puts uv (0, 0) at the top-left of the image, OBJ at the
