@@ -7,7 +7,7 @@
 //   with colour bleeding (as eq. 4.2: Phi / (A (1 - Rave)) when everything is reached) and
 //   S / (K A_reached) without (as eq. 3.3). Light that leaves the scene or never reaches hidden
 //   surfaces no longer inflates IA.
-// The first hits of the first `vpl_count` paths become virtual point lights: the direct light that
+// The first hits of the first `vpl_count` paths (those that hit something) become virtual point lights: the direct light that
 // surface received, re-emitted diffusely (power P R(Q) / vpl_count, in flux / pi units).
 #pragma once
 

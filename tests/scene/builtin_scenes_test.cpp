@@ -139,5 +139,46 @@ TEST(OpenPlane, FacesUpLitFromAbove) {
   EXPECT_LT(s.camera->look_at.y, s.camera->position.y);
 }
 
+// The demonstration scenes: the vase is a closed solid facing out in every variant, the variants
+// differ only in the vase's material, and the aimed lamp faces the red wall.
+TEST(DemoScenes, VaseClosedAndVariantsDiffer) {
+  const char* variants[] = {"kitchen-vase", "kitchen-vase-mirror", "kitchen-vase-glass", "kitchen-vase-wax",
+                            "kitchen-vase-mixed"};
+  for (const char* name : variants) {
+    const Scene s = *make_builtin_scene(name);
+    const SceneObject& vase = object_named(s, "vase");
+    EXPECT_TRUE(is_watertight(vase.mesh)) << name;
+    double volume = 0;
+    const TriangleMesh& m = vase.mesh;
+    const Vec3 c = m.bounds().center();
+    for (size_t t = 0; t < m.triangle_count(); ++t)
+      volume += dot(m.positions[m.indices[3 * t]] - c, cross(m.positions[m.indices[3 * t + 1]] - c,
+                                                          m.positions[m.indices[3 * t + 2]] - c)) / 6.0;
+    EXPECT_GT(volume, 0) << name << ": faces out";
+    EXPECT_LT(volume, 0.5 * (m.bounds().diagonal().x * m.bounds().diagonal().y * m.bounds().diagonal().z)) << "hollow";
+  }
+  const Material& mirror = make_builtin_scene("kitchen-vase-mirror")->materials[object_named(*make_builtin_scene("kitchen-vase-mirror"), "vase").material];
+  EXPECT_EQ(mirror.specular, 1.0f);
+  const Scene wax = *make_builtin_scene("kitchen-vase-wax");
+  EXPECT_TRUE(wax.materials[object_named(wax, "vase").material].has_inner_obscurance());
+  const Scene mixed = *make_builtin_scene("kitchen-vase-mixed");
+  const Material& mm = mixed.materials[object_named(mixed, "vase").material];
+  EXPECT_GT(mm.diffuse * mm.specular * mm.transparent * mm.translucent, 0.0f);
+  EXPECT_FALSE(make_builtin_scene("kitchen-vase-marble").has_value());
+}
+
+TEST(DemoScenes, PlantLeavesAreAlphaCutAndAimedLampFacesRedWall) {
+  const Scene plant = *make_builtin_scene("plant");
+  const Material& leaf = plant.materials[object_named(plant, "leaves").material];
+  ASSERT_TRUE(leaf.is_alpha_cut());
+  EXPECT_LT(leaf.alpha_texture->alpha({0.02f, 0.5f}), 0.5f) << "outside the leaf outline";
+  EXPECT_GT(leaf.alpha_texture->alpha({0.5f, 0.5f}), 0.5f) << "on the midrib";
+  const Scene aimed = *make_builtin_scene("cornell-aimed");
+  const TriangleMesh& lamp = object_named(aimed, "light").mesh;
+  const Vec3 n = normalize(cross(lamp.positions[1] - lamp.positions[0], lamp.positions[2] - lamp.positions[0]));
+  EXPECT_GT(n.x, 0.99f) << "towards the red wall at x = 0.55";
+  EXPECT_GT(lamp.bounds().lo.x, 0.4f);
+}
+
 }  // namespace
 }  // namespace obscura

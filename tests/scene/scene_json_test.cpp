@@ -292,6 +292,30 @@ TEST(SceneJson, ValueRanges) {
   EXPECT_NE(error_of(scene_with(R"("lights": [{"position": [0,0,0]}])")).find("key /lights/0/type"), std::string::npos);
 }
 
+// Inner obscurances (6.2.3) and alpha cut-outs: the new material keys, and their errors.
+TEST(SceneJson, TranslucencyAndAlphaKeys) {
+  const auto material_error = [](const std::string& body) {
+    return error_of(R"({"version": 1, "materials": {"m": )" + body +
+                    R"(}, "objects": [{"box": {"min": [0,0,0], "max": [1,1,1]}, "material": "m"}]})");
+  };
+  const std::string wax = R"({"version": 1, "materials": {"wax": {"translucent": 0.8, "inner_dmax": 0.1, "absorption": [1, 0.8, 0.5]}},
+    "objects": [{"box": {"min": [0,0,0], "max": [1,1,1]}, "material": "wax"}]})";
+  const Scene s = parse(wax);
+  ASSERT_EQ(s.materials.size(), 1u);
+  EXPECT_FLOAT_EQ(s.materials[0].inner_dmax, 0.1f);
+  EXPECT_EQ(s.materials[0].absorption, Rgb(1, 0.8f, 0.5f));
+  EXPECT_TRUE(s.materials[0].has_inner_obscurance());
+  EXPECT_FALSE(s.materials[0].is_alpha_cut());
+  EXPECT_NE(material_error(R"({"inner_dmax": 0.1})").find("key /materials/m/inner_dmax"), std::string::npos);
+  EXPECT_NE(material_error(R"({"translucent": 1, "inner_dmax": 0})").find("key /materials/m/inner_dmax"), std::string::npos);
+  EXPECT_NE(material_error(R"({"absorption": [1, -1, 1]})").find("key /materials/m/absorption/1"), std::string::npos);
+  EXPECT_NE(material_error(R"({"alpha_cutoff": 0.5})").find("key /materials/m/alpha_cutoff"), std::string::npos);
+  const std::string missing = material_error(R"({"alpha": "nowhere.png"})");
+  EXPECT_NE(missing.find("key /materials/m/alpha"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("not found"), std::string::npos) << missing;
+  EXPECT_NE(material_error(R"({"alpha_cutof": 0.5})").find("did you mean 'alpha_cutoff'"), std::string::npos);
+}
+
 TEST(SceneJson, ObjectKinds) {
   const std::string none = error_of(scene_with_object(R"({"name": "nothing"})"));
   EXPECT_NE(none.find("key /objects/0"), std::string::npos) << none;
@@ -418,7 +442,7 @@ TEST(SceneLoader, DispatchesByName) {
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_EQ(e.file(), "builtin:nope");
-    EXPECT_NE(std::string(e.what()).find("unknown built-in scene (available: cornell-box, furnace, open-plane)"),
+    EXPECT_NE(std::string(e.what()).find("unknown built-in scene (available: cornell-box, furnace, open-plane, kitchen-vase"),
               std::string::npos)
         << e.what();
   }
