@@ -102,6 +102,34 @@ TEST_F(Cli, InfoReportsTheAmbientTerm) {
   EXPECT_GT(j["Rave"][0].get<double>(), 0.5);
 }
 
+// The issue-4 options: the policy and light shooting reach the stats JSON, info reports the
+// light-shot term beside the analytic one, and bad values are usage errors.
+TEST_F(Cli, NonDiffuseAndLightShotOptions) {
+  const Result r = run("render builtin:kitchen-vase-mixed --width 24 --height 16 --spp 1 --nondiffuse ambient "
+                       "--ambient lightshot --lightshot-paths 2000 --expand-direct --vpls 8 -o " + path("k.exr") +
+                       " --stats-json " + path("s.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto stats = nlohmann::json::parse(std::ifstream(path("s.json")));
+  EXPECT_EQ(stats["settings"]["obscurance"]["nondiffuse"], "ambient");
+  EXPECT_EQ(stats["ambient"], "lightshot");
+  EXPECT_EQ(stats["lightshot"]["paths"], 2000);
+  EXPECT_EQ(stats["IA"], stats["lightshot"]["IA"]["color_bleeding"]);
+  EXPECT_NE(stats["IA"], stats["analytic"]["IA"]);
+  const Result info = run("info builtin:cornell-aimed --json --lightshot-paths 5000");
+  ASSERT_EQ(info.exit_code, 0) << info.output;
+  const auto j = nlohmann::json::parse(info.output);
+  EXPECT_GT(j["lightshot"]["Rave"][0].get<double>(), 2 * j["lightshot"]["Rave"][1].get<double>()) << "red wall";
+  EXPECT_GT(j["lightshot"]["area_reached"].get<double>(), 0);
+  EXPECT_EQ(run("render builtin:cornell-box --nondiffuse mirror").exit_code, 2);
+  EXPECT_EQ(run("render builtin:cornell-box --ambient radiosity").exit_code, 2);
+  EXPECT_EQ(run("render builtin:cornell-box --translucent-occluder 2").exit_code, 2);
+  write("bad.json", R"({"version": 1, "obscurance": {"nondiffuse": "mirror"},
+                        "objects": [{"quad": {"corner": [0,0,0], "edge_u": [1,0,0], "edge_v": [0,0,1]}}]})");
+  const Result bad = run("render " + path("bad.json") + " -o " + path("x.png"));
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.output.find("nondiffuse"), std::string::npos) << bad.output;
+}
+
 TEST_F(Cli, MissingSceneFileIsAClearError) {
   const Result r = run("render " + path("nope.json") + " -o " + path("x.png"));
   EXPECT_EQ(r.exit_code, 1);
