@@ -22,12 +22,15 @@ Baker::Baker(const RayScene& scene, const BakeElements& elements, const BakeSett
       elements_(elements),
       bake_(bake),
       dmax_(obscurance.dmax ? *obscurance.dmax : default_dmax(scene.bounds())),
-      ambient_(resolve_ambient(scene.scene(), obscurance)),
+      ambient_([&] {  // analytic, or shot from the lights with --ambient lightshot (VPLs are not baked)
+        std::optional<LightShotAmbient> shot;
+        return resolve_ambient(scene, obscurance, render.seed, &shot);
+      }()),
       ao_from_w_(obscurance.rho == "step" && !obscurance.color_bleeding) {
   sampler_ = make_sampler(render.sampler, bake.rays, render.seed);
   falloff_ = make_falloff(obscurance.rho);
   estimator_ = std::make_unique<ObscuranceEstimator>(scene, *falloff_, *sampler_, dmax_, obscurance.color_bleeding,
-                                                     ambient_.average_reflectivity);
+                                                     ambient_.average_reflectivity, nondiffuse_settings(obscurance));
   if (bake.ao && !ao_from_w_) {
     step_ = make_falloff("step");
     ao_estimator_ = std::make_unique<ObscuranceEstimator>(scene, *step_, *sampler_, dmax_, false, Rgb(1.0f));

@@ -33,7 +33,8 @@ int run_probe(const ProbeOptions& o) {
   n = normalize(n);
   EmbreeDevice device;
   const RayScene scene(device, loaded.scene);
-  const AmbientTerm ambient = resolve_ambient(loaded.scene, loaded.obscurance);
+  std::optional<LightShotAmbient> shot;  // --ambient lightshot (4.6); VPLs are not used by the probe
+  const AmbientTerm ambient = resolve_ambient(scene, loaded.obscurance, loaded.render.seed, &shot);
   const float dmax = loaded.obscurance.dmax ? *loaded.obscurance.dmax : default_dmax(scene.bounds());
   const auto falloff = make_falloff(loaded.obscurance.rho);
   const auto sampler = make_sampler(loaded.render.sampler, o.rays, loaded.render.seed);
@@ -50,6 +51,7 @@ int run_probe(const ProbeOptions& o) {
                               {"rho", loaded.obscurance.rho},
                               {"color_bleeding", loaded.obscurance.color_bleeding},
                               {"nondiffuse", loaded.obscurance.nondiffuse},
+                              {"ambient", loaded.obscurance.ambient},
                               {"sampler", loaded.render.sampler}};
   std::printf("%s\n", out.dump(2).c_str());
   return 0;
