@@ -157,8 +157,8 @@ TEST(DemoScenes, VaseClosedAndVariantsDiffer) {
     EXPECT_GT(volume, 0) << name << ": faces out";
     EXPECT_LT(volume, 0.5 * (m.bounds().diagonal().x * m.bounds().diagonal().y * m.bounds().diagonal().z)) << "hollow";
   }
-  const Material& mirror = make_builtin_scene("kitchen-vase-mirror")->materials[object_named(*make_builtin_scene("kitchen-vase-mirror"), "vase").material];
-  EXPECT_EQ(mirror.specular, 1.0f);
+  const Scene mirror = *make_builtin_scene("kitchen-vase-mirror");
+  EXPECT_EQ(mirror.materials[object_named(mirror, "vase").material].specular, 1.0f);
   const Scene wax = *make_builtin_scene("kitchen-vase-wax");
   EXPECT_TRUE(wax.materials[object_named(wax, "vase").material].has_inner_obscurance());
   const Scene mixed = *make_builtin_scene("kitchen-vase-mixed");
