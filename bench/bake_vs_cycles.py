@@ -35,7 +35,8 @@ Reference
 ---------
 The error is measured against an independent high-sample Cycles bake of the same vertices
 (``--ref-samples`` 4096, seed 1) and texels (``--ref-texture-samples``, 4096, seed 1), and is
-cross-checked against an obscura bake with ``--sampler random --rays 8192`` (seed 9001)
+cross-checked against an obscura bake with ``--sampler random --rays 8192`` (vertices; 4096 for
+texels, ``--obscura-ref-atlas-rays``) (seed 9001)
 (RMSE and mean difference between the two references). The timed runs use other seeds
 (Cycles 0, obscura 1). The references are cached in bench/out/bake/ and reused when the scene
 file and settings are unchanged (``--fresh-reference`` recomputes them).
@@ -487,7 +488,9 @@ def main():
     p.add_argument("--repeats", type=int, default=2, help="timed runs per configuration (default 2)")
     p.add_argument("--ref-samples", type=int, default=4096, help="Cycles vertex reference samples")
     p.add_argument("--ref-texture-samples", type=int, default=4096, help="Cycles texture reference samples")
-    p.add_argument("--obscura-ref-rays", type=int, default=8192, help="obscura cross-check reference rays")
+    p.add_argument("--obscura-ref-rays", type=int, default=8192, help="obscura cross-check reference rays (vertices)")
+    p.add_argument("--obscura-ref-atlas-rays", type=int, default=4096,
+                   help="obscura cross-check reference rays (atlas texels)")
     p.add_argument("--fresh-reference", action="store_true", help="recompute cached references")
     p.add_argument("--no-atlas", action="store_true", help="skip the texture / atlas target")
     p.add_argument("--cycles-only", action="store_true", help="run the Blender side alone")
@@ -502,7 +505,7 @@ def main():
     a = p.parse_args()
     if a.quick:
         a.rays, a.resolution, a.repeats, a.no_shared = 64, 128, 1, True
-        a.ref_samples = a.ref_texture_samples = a.obscura_ref_rays = 256
+        a.ref_samples = a.ref_texture_samples = a.obscura_ref_rays = a.obscura_ref_atlas_rays = 256
         if a.out == p.get_default("out"):
             a.out += "-quick"
 
@@ -531,8 +534,8 @@ def main():
         oref["vertex"] = ob.bake_floor("vertex", a.obscura_ref_rays, 9001, f"ref_vertex_random{a.obscura_ref_rays}",
                                        sampler="random", reuse=not a.fresh_reference)
         if not a.no_atlas:
-            oref["texture"] = ob.bake_floor("atlas", a.obscura_ref_rays, 9001,
-                                            f"ref_atlas_r{a.resolution}_random{a.obscura_ref_rays}",
+            oref["texture"] = ob.bake_floor("atlas", a.obscura_ref_atlas_rays, 9001,
+                                            f"ref_atlas_r{a.resolution}_random{a.obscura_ref_atlas_rays}",
                                             sampler="random", reuse=not a.fresh_reference)
 
     # ---- Timed runs, interleaved ----
@@ -605,21 +608,30 @@ def main():
         key = "vertex" if res["target"] == "vertex" else "texture"
         mask = vmask if key == "vertex" else tmask
         rm, bias, rm_all = errors(best["values"], ref[key]["values"], mask)
-        n = n_vertices if key == "vertex" else a.resolution ** 2
+        if res["tool"] == "obscura":  # it bakes every vertex of the scene (floor and occluders)
+            n = int(best["elements_total"])
+            traced = best["rays_traced_total"] / n
+        else:
+            n = best["elements"]
+            traced = best["rays_traced"] / n
         mrays = n * res["rpe"] / best["seconds"] / 1e6
         cpu = best.get("cpu_seconds") if res["tool"] == "Cycles" else best.get("process_cpu")
         same = res["tool"] == "obscura" and res["rpe"] == a.rays and key in cyc_best
         ratio = cyc_best[key] / best["seconds"] if same else None
         cpu_ratio = cyc_cpu[key] / min(r["process_cpu"] for r in res["runs"]) if same else None
-        rows.append([res["tool"], res["target"], res["settings"], n, res["rpe"], fmt(res["traced"], 4),
+        rows.append([res["tool"], res["target"], res["settings"], n, res["rpe"], fmt(traced, 4),
                      f"{best['seconds']:.2f}", fmt(cpu), f"{best['wall']:.2f}", fmt(mrays, 3),
                      fmt(rm), f"{bias:+.5f}", fmt(rm_all), f"{ratio:.1f}x" if ratio else "",
                      f"{cpu_ratio:.1f}x" if cpu_ratio else "",
                      " / ".join(f"{r['seconds']:.2f}" for r in res["runs"])])
-    md.append(table(["tool", "target", "settings", "elements", "rays/element", "traced rays/element",
+    md.append(table(["tool", "target", "settings", "elements baked", "rays/element", "traced rays/element",
                      "seconds", "cpu s", "wall s", "M rays/s", "RMSE vs ref (visible)", "bias", "RMSE all",
                      "speed ratio", "cpu ratio", "all runs (s)"], rows))
-    md += ["", "seconds: bake only (Cycles: the bake call, sync and BVH build included; obscura: "
+    md += ["", "elements baked: Cycles bakes the floor only; obscura bakes every vertex of the scene "
+           "(floor and occluders), and for the atlas every texel of the floor (the occluders' UVs lie "
+           "outside the atlas). traced rays/element: Cycles traces its samples once per face corner of a "
+           "vertex; obscura's atlas adds its inside-geometry probe rays (the \"rays\" of --stats-json). "
+           "seconds: bake only (Cycles: the bake call, sync and BVH build included; obscura: "
            "--stats-json seconds); cpu s: Cycles bake call / whole obscura process; wall s: whole process; "
            "M rays/s = elements x rays/element / seconds; speed ratio = Cycles seconds / obscura seconds "
            "at the same rays/element; cpu ratio = Cycles bake-call CPU seconds / obscura whole-process "
@@ -631,7 +643,7 @@ def main():
         if key in oref:
             mask = vmask if key == "vertex" else tmask
             rm, bias, rm_all = errors(oref[key]["values"], ref[key]["values"], mask)
-            rows.append([key, f"Cycles {ref[key]['samples']} samples", f"obscura random {a.obscura_ref_rays} rays",
+            rows.append([key, f"Cycles {ref[key]['samples']} samples", f"obscura random {oref[key]['rays']} rays",
                          fmt(rm), f"{bias:+.5f}", fmt(rm_all)])
     if rows:
         md += ["#### References cross-checked (obscura minus Cycles)", ""]
