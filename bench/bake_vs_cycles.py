@@ -70,6 +70,8 @@ bench/out/bake/shared/.
 Timings come from a shared 2-core machine: compare numbers within one run.
 ``--cycles-only`` runs the Blender side alone (no obscura binary needed); ``--quick`` is a
 smoke run (64 rays, 128^2, 256-sample references, 1 repeat, no shared scenes).
+After the timed runs, obscura bakes the floor once with each sampler of ``--sampler-sweep`` at
+``--rays`` (error only; the timed runs use ``--sampler``, default the command's own).
 """
 
 import argparse
@@ -396,6 +398,26 @@ def errors(vals, ref, mask):
     return math.sqrt(se / n), sb / n, math.sqrt(se_all / len(vals))
 
 
+def corners_per_vertex():
+    """Face corners of each grid vertex of the quad floor: 4 inside, 2 on an edge, 1 at a corner."""
+    n = bake_scene.N
+    return [(1 if i in (0, n) else 2) * (1 if j in (0, n) else 2) for j in range(n + 1) for i in range(n + 1)]
+
+
+def binomial_rmse(p_ref, counts_a, counts_b, mask):
+    """RMSE expected between two independent estimates of the unoccluded fraction p made of
+    counts_a and counts_b independent cosine-distributed rays (each a 0/1 sample):
+    sqrt(mean p (1 - p) (1/n_a + 1/n_b)) over the mask. Stratified sequences have less variance,
+    so for them this is an upper bound."""
+    tot, n = 0.0, 0
+    for p, na, nb, m in zip(p_ref, counts_a, counts_b, mask):
+        if m:
+            q = min(max(p, 0.0), 1.0)
+            tot += q * (1 - q) * (1 / na + 1 / nb)
+            n += 1
+    return math.sqrt(tot / n)
+
+
 # ---- Report helpers ------------------------------------------------------------------
 
 def fmt(x, digits=4):
@@ -492,6 +514,9 @@ def main():
     p.add_argument("--obscura-ref-atlas-rays", type=int, default=4096,
                    help="obscura cross-check reference rays (atlas texels)")
     p.add_argument("--fresh-reference", action="store_true", help="recompute cached references")
+    p.add_argument("--sampler-sweep", default="halton,stratified,systematic,random",
+                   help="obscura samplers compared at --rays after the timed runs, one run each "
+                        "(comma-separated; empty: none)")
     p.add_argument("--no-atlas", action="store_true", help="skip the texture / atlas target")
     p.add_argument("--cycles-only", action="store_true", help="run the Blender side alone")
     p.add_argument("--no-shared", action="store_true", help="skip the shared scenes")
@@ -573,6 +598,15 @@ def main():
     for i in range(a.repeats):
         for c, res in zip(configs, results):
             res["runs"].append(c[5](i))
+    sweep = []
+    if ob:
+        for sampler in [x for x in a.sampler_sweep.split(",") if x]:
+            for target, key in (("vertex", "vertex"), ("atlas", "texture")):
+                if key not in ref:
+                    continue
+                r = ob.bake_floor(target, a.rays, 5000 + len(sweep), f"sweep_{target}_{sampler}_{a.rays}",
+                                  sampler=sampler)
+                sweep.append((sampler, key, r))
     load1 = load_avg()
 
     # ---- Report ----
@@ -639,17 +673,24 @@ def main():
 
     # Reference cross-check.
     rows = []
+    cpv = corners_per_vertex()
     for key in ref:
         if key in oref:
             mask = vmask if key == "vertex" else tmask
             rm, bias, rm_all = errors(oref[key]["values"], ref[key]["values"], mask)
+            n = len(mask)
+            cyc_counts = [ref[key]["samples"] * (cpv[k] if key == "vertex" else 1) for k in range(n)]
+            expect = binomial_rmse(ref[key]["values"], cyc_counts, [oref[key]["rays"]] * n, mask)
             rows.append([key, f"Cycles {ref[key]['samples']} samples", f"obscura random {oref[key]['rays']} rays",
-                         fmt(rm), f"{bias:+.5f}", fmt(rm_all)])
+                         fmt(rm), fmt(expect), f"{bias:+.5f}", fmt(rm_all)])
     if rows:
         md += ["#### References cross-checked (obscura minus Cycles)", ""]
-        md.append(table(["target", "reference", "cross-check", "RMSE (visible)", "mean difference",
-                         "RMSE all"], rows))
-        md.append("")
+        md.append(table(["target", "reference", "cross-check", "RMSE (visible)",
+                         "expected from noise alone", "mean difference", "RMSE all"], rows))
+        md += ["", "expected from noise alone: sqrt(mean p(1-p)(1/n_Cycles + 1/n_obscura)) with p the Cycles "
+               "reference and n the independent rays per element (Cycles: samples x face corners of the "
+               "vertex); an upper bound, since Cycles' PMJ samples are stratified. An RMSE at or below it "
+               "means the two tools compute the same AO up to noise.", ""]
         # Every timed run against the obscura reference as well.
         rows = []
         for res in results:
@@ -679,6 +720,18 @@ def main():
                     notes.append(f"atlas EXR channels: {', '.join(b['channels'])}")
         if notes:
             md += ["Checks: " + "; ".join(sorted(set(notes))) + ".", ""]
+
+    if sweep:
+        rows = []
+        for sampler, key, r in sweep:
+            mask = vmask if key == "vertex" else tmask
+            rm, bias, _ = errors(r["values"], ref[key]["values"], mask)
+            rm_o, _, _ = errors(r["values"], oref[key]["values"], mask) if key in oref else (None, 0, 0)
+            rows.append([sampler, key, a.rays, f"{r['seconds']:.2f}", fmt(rm), f"{bias:+.5f}", fmt(rm_o)])
+        md += [f"#### obscura samplers at {a.rays} rays per element (one run each)", ""]
+        md.append(table(["sampler", "target", "rays/element", "seconds", "RMSE vs Cycles ref (visible)", "bias",
+                         "RMSE vs obscura ref"], rows))
+        md.append("")
 
     # ---- Shared scenes ----
     if ob and not a.no_shared:
