@@ -11,8 +11,9 @@ Scene
 bench/bake_scene.py writes bench/out/bake/scene.obj: a 4 x 4 floor of 101 x 101 = 10,201
 vertices with UVs 0..1, and five occluders on it (two boxes and a wall standing on the floor, a
 floating slab and a sphere). Both tools read that OBJ. Only the floor is baked in Cycles (it is
-the only selected object; the others still occlude); obscura bakes everything and the floor's
-vertices are picked out by position (y = 0, normal +y, on the grid) and matched to the grid, so
+the only selected object; the others still occlude); obscura bakes it alone with ``--objects
+floor`` where the command has that option (else everything); either way the floor's vertices are
+picked out by position (y = 0, normal +y, on the grid) and matched to the grid, so
 importer reordering does not matter. Texels are compared directly (row 0 = top, v = 1).
 
 Settings
@@ -314,6 +315,9 @@ class Obscura:
         if h.returncode != 0:
             sys.exit(f"bake_vs_cycles.py: {self.exe} has no bake command:\n{h.stderr}")
         self.help = h.stdout
+        # Bake only the floor where the command can (it could not before b830182): the same
+        # elements as Cycles, the occluders still occlude.
+        self.objects = ["--objects", "floor"] if "--objects" in self.help else []
 
     def cmd(self, scene, target, out_files, rays, seed, sampler, stats, extra=()):
         c = [self.exe, "bake", scene, "--target", target, "--rays", str(rays), "--seed", str(seed),
@@ -332,7 +336,7 @@ class Obscura:
         meta = prefix + ".meta.json"
         want = {"target": target, "rays": rays, "seed": seed, "sampler": sampler, "distance": a.distance,
                 "scene_sha256": sha256(a.scene), "resolution": a.resolution if target == "atlas" else None,
-                "binary_mtime": self.mtime}
+                "binary_mtime": self.mtime, "objects": self.objects}
         if reuse and os.path.exists(meta):
             with open(meta) as f:
                 info = json.load(f)
@@ -341,7 +345,7 @@ class Obscura:
                 info["reused"] = True
                 return self.load(info, prefix)
         out = prefix + (".csv" if target == "vertex" else ".exr")
-        extra = ["--dmax", str(a.distance), "--rho", "step", "--color-bleeding", "off"]
+        extra = ["--dmax", str(a.distance), "--rho", "step", "--color-bleeding", "off"] + self.objects
         if target == "atlas":
             extra += ["--resolution", str(a.resolution), "--uv-set", a.uv_set, "--padding", str(a.padding)]
         cmd = self.cmd(a.scene, target, [out], rays, seed, sampler, prefix + ".stats.json", extra)
@@ -614,6 +618,7 @@ def main():
     md.append(f"- Machine: {machine()}, shared with other jobs; load average {load0} at the start, "
               f"{load1} at the end")
     md.append(f"- {cy.version} (`{cy.exe}`), Cycles CPU, threads {a.threads or 'automatic'}; obscura "
+              + (f"{' '.join(ob.objects)} " if ob and ob.objects else "")
               + (f"`{os.path.relpath(ob.exe, REPO)}` (built "
                  f"{datetime.datetime.fromtimestamp(ob.mtime).astimezone().strftime('%Y-%m-%d %H:%M %Z')})"
                  if ob else "not run (--cycles-only)"))
@@ -642,7 +647,7 @@ def main():
         key = "vertex" if res["target"] == "vertex" else "texture"
         mask = vmask if key == "vertex" else tmask
         rm, bias, rm_all = errors(best["values"], ref[key]["values"], mask)
-        if res["tool"] == "obscura":  # it bakes every vertex of the scene (floor and occluders)
+        if res["tool"] == "obscura":  # without --objects it bakes every vertex of the scene
             n = int(best["elements_total"])
             traced = best["rays_traced_total"] / n
         else:
@@ -661,9 +666,9 @@ def main():
     md.append(table(["tool", "target", "settings", "elements baked", "rays/element", "traced rays/element",
                      "seconds", "cpu s", "wall s", "M rays/s", "RMSE vs ref (visible)", "bias", "RMSE all",
                      "speed ratio", "cpu ratio", "all runs (s)"], rows))
-    md += ["", "elements baked: Cycles bakes the floor only; obscura bakes every vertex of the scene "
-           "(floor and occluders), and for the atlas every texel of the floor (the occluders' UVs lie "
-           "outside the atlas). traced rays/element: Cycles traces its samples once per face corner of a "
+    md += ["", "elements baked: Cycles bakes the floor only; obscura too with `--objects floor` (where the "
+           "command has it), otherwise every vertex of the scene (floor and occluders), and for the atlas "
+           "every texel of the floor (the occluders' UVs lie outside the atlas). traced rays/element: Cycles traces its samples once per face corner of a "
            "vertex; obscura's atlas adds its inside-geometry probe rays (the \"rays\" of --stats-json). "
            "seconds: bake only (Cycles: the bake call, sync and BVH build included; obscura: "
            "--stats-json seconds); cpu s: Cycles bake call / whole obscura process; wall s: whole process; "
