@@ -39,7 +39,7 @@ Image lightmap_image(const BakeElements& elements, const BakeValues& values, int
 // luminance over Rave's (W with colour bleeding tends to Rave in the open), clamped to [0, 1].
 float occlusion_value(Rgb w, const float* ao, bool color_bleeding, Rgb average_reflectivity);
 
-// x,y,z,nx,ny,nz,r,g,b,ao per element (ao empty when not baked), full float precision.
+// x,y,z,nx,ny,nz,r,g,b[,ao] per element (the ao column when it was baked), full float precision.
 void write_bake_csv(const std::string& path, const BakeElements& elements, const BakeValues& values);
 // Binary little-endian PLY: float x y z nx ny nz, uchar red green blue (sRGB of W), float
 // obscurance_r/g/b (linear W) and ao.

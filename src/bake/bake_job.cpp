@@ -5,6 +5,7 @@
 #include <tbb/task_arena.h>
 
 #include <chrono>
+#include <ctime>
 #include <vector>
 
 #include "bake/bake_checkpoint.h"
@@ -15,6 +16,7 @@ namespace obscura {
 BakeRunStats run_bake(const Baker& baker, BakeValues& values, const BakeJobOptions& options, Progress* progress) {
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
+  const std::clock_t cpu_start = std::clock();
   const size_t n = baker.element_count();
   const size_t chunk_size = options.chunk_size > 0 ? options.chunk_size : 256;
   const size_t chunks = (n + chunk_size - 1) / chunk_size;
@@ -82,6 +84,7 @@ BakeRunStats run_bake(const Baker& baker, BakeValues& values, const BakeJobOptio
   }
   if (cancelled) throw Cancelled();
   stats.seconds = std::chrono::duration<double>(clock::now() - start).count();
+  stats.cpu_seconds = double(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   return stats;
 }
 

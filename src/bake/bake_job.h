@@ -20,7 +20,8 @@ struct BakeJobOptions {
 };
 
 struct BakeRunStats {
-  double seconds = 0;          // this run's estimation time
+  double seconds = 0;          // this run's estimation time (wall clock)
+  double cpu_seconds = 0;      // the process's CPU time over the same span, all threads
   uint64_t rays = 0;           // rays traced in this run
   size_t resumed_elements = 0; // elements taken from the checkpoint
 };

@@ -39,6 +39,7 @@ struct BakeOptions {
   std::string preview, stats_json, checkpoint;
   bool resume = false, progress = false;
   double checkpoint_interval = 30;
+  uint32_t invalid_probe_rays = 16;
   std::optional<uint32_t> threads;
   EstimatorOptions estimator;
 };
@@ -82,6 +83,7 @@ int run_bake_command(const BakeOptions& o) {
   bake.rays = o.rays;
   bake.ao = o.ao;
   bake.objects = o.objects;
+  bake.invalid_probe_rays = o.invalid_probe_rays;
   bake.atlas.padding = o.padding;
   bake.atlas.uv_set = o.uv_set;
   if (o.texels_per_unit && o.resolution)
@@ -105,8 +107,10 @@ int run_bake_command(const BakeOptions& o) {
     std::fprintf(stderr, "obscura: warning: %s: %s\n", loaded.scene.source.c_str(), line.c_str());
   const Baker baker(scene, elements, bake, obscurance, render);
 
+  nlohmann::json obscurance_json = to_json(obscurance);
+  obscurance_json.erase("rays");  // render's rays per hit; a bake's are settings.bake.rays
   const nlohmann::json settings = {{"bake", to_json(bake)},
-                                   {"obscurance", to_json(obscurance)},
+                                   {"obscurance", obscurance_json},
                                    {"sampler", render.sampler},
                                    {"seed", render.seed},
                                    {"dmax", baker.dmax()}};
@@ -152,6 +156,11 @@ int run_bake_command(const BakeOptions& o) {
       {"resumed_elements", stats.resumed_elements},
       {"rays", stats.rays},
       {"seconds", stats.seconds},
+      {"cpu_seconds", stats.cpu_seconds},
+      // Of `rays`: the atlas texels' inside-geometry probe (every texel baked in this run casts them).
+      {"probe_rays", bake.target == BakeTarget::Atlas
+                         ? uint64_t(elements.elements.size() - stats.resumed_elements) * bake.invalid_probe_rays
+                         : 0},
       {"build_seconds", scene.build_seconds()},
       {"mrays_per_s", mrays},
       {"triangles", loaded.scene.triangle_count()},
@@ -230,6 +239,8 @@ Command add_bake_command(CLI::App& app) {
   c->add_option("--objects", o->objects, "Bake only these objects (names, comma-separated); the rest still occlude")
       ->delimiter(',');
   c->add_flag("--ao", o->ao, "Also bake ambient occlusion (step rho, no colour, distance dmax)");
+  c->add_option("--invalid-probe-rays", o->invalid_probe_rays,
+                "Atlas: rays per texel that find texels inside geometry (default 16; 0: none, all valid)");
   c->add_option("--png-depth", o->png_depth, "PNG lightmaps: 8 (sRGB, default) or 16 (linear)");
   c->add_option("--preview", o->preview, "Render the baked result from the scene camera to this PNG");
   c->add_option("--stats-json", o->stats_json, "Write the summary (elements, rays, seconds, Rave, IA, settings)");

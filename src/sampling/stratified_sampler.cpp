@@ -37,4 +37,14 @@ void StratifiedSampler::get_2d_set(uint64_t element, uint32_t dim, Vec2* out) co
   }
 }
 
+void StratifiedSampler::get_2d_unordered_set(uint64_t element, uint32_t dim, Vec2* out) const {
+  const uint64_t key = slot(element, 0, dim, false).round_key();
+  const uint64_t jitter_key = hash_combine(key, 3);
+  for (uint32_t cell = 0; cell < count(); ++cell) {
+    const uint64_t jitter = hash_combine(jitter_key, cell);
+    const double xi1 = hash_to_float(hash_combine(jitter, 0)), xi2 = hash_to_float(hash_combine(jitter, 1));
+    out[cell] = {to_unit_float((cell % shape_.n1 + xi1) / shape_.n1), to_unit_float((cell / shape_.n1 + xi2) / shape_.n2)};
+  }
+}
+
 }  // namespace obscura

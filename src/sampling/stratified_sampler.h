@@ -15,6 +15,8 @@ class StratifiedSampler final : public Sampler {
   GridShape shape() const { return shape_; }
   Vec2 get_2d(uint64_t element, uint32_t index, uint32_t dim) const override;
   void get_2d_set(uint64_t element, uint32_t dim, Vec2* out) const override;
+  // The same cells in grid order: no permutation to build (for n > 64 it costs more than the rays).
+  void get_2d_unordered_set(uint64_t element, uint32_t dim, Vec2* out) const override;
 
  private:
   // 1-D: one jittered point in each of the count strata of [0,1).
