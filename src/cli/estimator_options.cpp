@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "sampling/sampler.h"
 
 namespace obscura::cli {
 
@@ -48,8 +49,8 @@ void EstimatorOptions::add_to(CLI::App& app) {
       ->check(CLI::IsMember({"sqrt", "exp", "step", "linear"}));
   app.add_option("--color-bleeding", color_bleeding, "Colour bleeding, eq. 4.1: on (default) or off")
       ->check(CLI::IsMember({"on", "off"}));
-  app.add_option("--sampler", sampler, "Point set: random, systematic, stratified, halton (default)")
-      ->check(CLI::IsMember({"random", "systematic", "stratified", "halton"}));
+  app.add_option("--sampler", sampler, "Point set: random, systematic, stratified, halton (default), sobol, r2")
+      ->check(CLI::IsMember(sampler_names()));
   app.add_option("--seed", seed, "Random seed (default 0); the same seed gives the same result on any thread count");
   app.add_option("--ambient-intensity", ambient_intensity, "Override IA (r,g,b radiance), eq. 3.3/4.2");
   app.add_option("--average-reflectivity", average_reflectivity, "Override Rave (r,g,b), eq. 3.4");

@@ -37,7 +37,7 @@ struct RenderSettings {
   std::string integrator = "obscurance";  // obscurance | pathtrace | ao
   uint32_t width = 800, height = 600;
   uint32_t spp = 8;                 // primary samples per pixel
-  std::string sampler = "halton";   // random | systematic | stratified | halton
+  std::string sampler = "halton";   // random | systematic | stratified | halton | sobol | r2
   uint64_t seed = 0;
   uint32_t threads = 0;             // 0 = all cores
   uint32_t max_depth = 6;           // specular recursion depth of the obscurance integrator (6.1)

@@ -3,7 +3,9 @@
 #include "core/error.h"
 #include "sampling/halton_sampler.h"
 #include "sampling/hash.h"
+#include "sampling/r2_sampler.h"
 #include "sampling/random_sampler.h"
+#include "sampling/sobol_sampler.h"
 #include "sampling/stratified_sampler.h"
 #include "sampling/systematic_sampler.h"
 
@@ -43,6 +45,8 @@ constexpr SamplerKind kSamplerKinds[] = {
     {"systematic", create<SystematicSampler>},
     {"stratified", create<StratifiedSampler>},
     {"halton", create<HaltonSampler>},
+    {"sobol", create<SobolSampler>},
+    {"r2", create<R2Sampler>},
 };
 
 }  // namespace

@@ -79,7 +79,7 @@ class Sampler {
 // Creates a sampler by registry name; throws InputError for an unknown name or a zero count.
 std::unique_ptr<Sampler> make_sampler(const std::string& name, uint32_t count, uint64_t seed);
 
-// Registry order: random, systematic, stratified, halton.
+// Registry order: random, systematic, stratified, halton (the four of section 4.5), sobol, r2.
 std::vector<std::string> sampler_names();
 
 }  // namespace obscura

@@ -3,8 +3,10 @@ list(APPEND OBSCURA_SOURCES
   src/sampling/halton_sampler.cpp
   src/sampling/permutation.cpp
   src/sampling/radical_inverse.cpp
+  src/sampling/r2_sampler.cpp
   src/sampling/random_sampler.cpp
   src/sampling/sampler.cpp
+  src/sampling/sobol_sampler.cpp
   src/sampling/stratified_sampler.cpp
   src/sampling/systematic_sampler.cpp
   src/sampling/warp.cpp

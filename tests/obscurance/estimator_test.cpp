@@ -54,7 +54,7 @@ TEST_P(PlaneClosedForm, MatchesWithinStandardError) {
 
 std::vector<Case> all_cases() {
   std::vector<Case> cases;
-  for (const char* s : {"random", "systematic", "stratified", "halton"})
+  for (const std::string& s : sampler_names())
     for (const char* r : {"sqrt", "step", "linear", "exp"})
       for (bool cb : {false, true}) cases.push_back({s, r, cb});
   return cases;

@@ -17,7 +17,7 @@
 namespace obscura {
 namespace {
 
-const std::vector<std::string> kAll = {"random", "systematic", "stratified", "halton"};
+const std::vector<std::string> kAll = {"random", "systematic", "stratified", "halton", "sobol", "r2"};
 
 TEST(SamplerRegistry, NamesInOrder) { EXPECT_EQ(sampler_names(), kAll); }
 
@@ -32,10 +32,10 @@ TEST(SamplerRegistry, CreatesEachKind) {
 
 TEST(SamplerRegistry, UnknownNameIsInputError) {
   try {
-    make_sampler("sobol", 16, 0);
+    make_sampler("blue-noise", 16, 0);
     FAIL() << "no exception";
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "sampler: unknown sampler 'sobol' (choose random, systematic, stratified, halton)");
+    EXPECT_STREQ(e.what(), "sampler: unknown sampler 'blue-noise' (choose random, systematic, stratified, halton, sobol, r2)");
     EXPECT_EQ(e.where(), "sampler");
   }
 }
@@ -294,5 +294,110 @@ TEST(SamplerSet, UnorderedHoldsTheSamePoints) {
       }
     }
 }
+}  // namespace
+}  // namespace obscura
+
+#include "sampling/r2_sampler.h"
+#include "sampling/sobol_sampler.h"
+
+namespace obscura {
+namespace {
+
+// Every elementary interval of shape 2^-a x 2^-(m-a) holds exactly one of the 2^m points.
+void expect_zero_m_two_net(const std::vector<Vec2>& points, uint32_t m, const std::string& what) {
+  for (uint32_t a = 0; a <= m; ++a) {
+    std::set<std::pair<uint32_t, uint32_t>> boxes;
+    for (const Vec2& p : points)
+      boxes.insert({static_cast<uint32_t>(p.x * (1u << a)), static_cast<uint32_t>(p.y * (1u << (m - a)))});
+    EXPECT_EQ(boxes.size(), points.size()) << what << " a " << a;
+  }
+}
+
+TEST(Sobol, UnscrambledPointsAreKnown) {
+  // The first points of Sobol' dimensions 0 and 1 in natural (not Gray-code) order: x is the
+  // van der Corput sequence, y uses direction numbers 1/2, 3/4, 5/8.
+  const double x[] = {0, .5, .25, .75, .125, .625, .375, .875}, y[] = {0, .5, .75, .25, .625, .125, .375, .875};
+  for (uint32_t i = 0; i < 8; ++i) {
+    EXPECT_EQ(sobol_dim0(i) * 0x1p-32, x[i]) << i;
+    EXPECT_EQ(sobol_dim1(i) * 0x1p-32, y[i]) << i;
+  }
+}
+
+TEST(Sobol, OwenScrambleIsABijectionOnEachLevel) {
+  // The top `levels` digits are permuted as a tree: the 2^levels prefixes map onto themselves.
+  for (uint64_t key : {1ull, 99ull, 123456789ull}) {
+    std::set<uint32_t> prefixes;
+    for (uint32_t p = 0; p < 64; ++p) prefixes.insert(owen_scramble(p << 26, key, 6) >> 26);
+    EXPECT_EQ(prefixes.size(), 64u);
+  }
+  // And nested: values sharing their top d digits still share them after scrambling.
+  for (uint32_t v = 0; v < 1000; ++v) {
+    const uint32_t a = v * 2654435761u, b = (a & 0xff000000u) | (v * 40503u & 0x00ffffffu);
+    EXPECT_EQ(owen_scramble(a, 7, 12) >> 24, owen_scramble(b, 7, 12) >> 24);
+  }
+}
+
+TEST(Sobol, ScrambledSetsAreZeroMTwoNets) {
+  for (uint32_t m : {2u, 4u, 6u}) {
+    const SobolSampler s(1u << m, 5);
+    std::vector<Vec2> set(s.count());
+    for (uint64_t e = 0; e < 50; ++e)
+      for (uint32_t d : {0u, 3u}) {
+        s.get_2d_set(e, d, set.data());
+        expect_zero_m_two_net(set, m, "element " + std::to_string(e));
+        for (uint32_t round = 1; round < 3; ++round) {  // fresh scrambles are nets too
+          std::vector<Vec2> next;
+          for (uint32_t i = 0; i < s.count(); ++i) next.push_back(s.get_2d(e, round * s.count() + i, d));
+          expect_zero_m_two_net(next, m, "round " + std::to_string(round));
+        }
+      }
+  }
+}
+
+TEST(Sobol, OneDimensionalIsStratified) {
+  for (uint32_t count : {8u, 16u}) {
+    const auto s = make_sampler("sobol", count, 8);
+    for (uint64_t e = 0; e < 200; ++e) expect_one_value_per_stratum(*s, e, Dim::RussianRoulette);
+  }
+}
+
+TEST(R2, UnorderedSetIsTheRotatedSequence) {
+  const R2Sampler s(25, 4);
+  std::vector<Vec2> set(25);
+  for (uint64_t e = 0; e < 50; ++e) {
+    s.get_2d_unordered_set(e, Dim::Obscurance, set.data());
+    const Vec2 r = s.rotation(e, Dim::Obscurance);
+    for (uint32_t i = 0; i < 25; ++i) {
+      const double x = std::fmod(i * kR2Alpha1 + r.x, 1.0), y = std::fmod(i * kR2Alpha2 + r.y, 1.0);
+      EXPECT_LT(torus_distance(set[i].x, float(x)), 1e-6f);
+      EXPECT_LT(torus_distance(set[i].y, float(y)), 1e-6f);
+    }
+  }
+}
+
+TEST(R2, PlasticConstant) {
+  const double g = 1 / kR2Alpha1;
+  EXPECT_NEAR(g * g * g, g + 1, 1e-14);
+  EXPECT_NEAR(kR2Alpha2, kR2Alpha1 * kR2Alpha1, 1e-16);
+}
+
+TEST(R2, PointsAreWellSpread) {
+  // Minimum toroidal distance between points of one 25-point set: R2 keeps it near its
+  // lattice-like spacing (0.141 = 0.71 / sqrt(N) for N = 25, whatever the rotation); 25
+  // independent uniform points come within about 0.03 of each other.
+  const auto s = make_sampler("r2", 25, 3);
+  std::vector<Vec2> set(25);
+  for (uint64_t e = 0; e < 20; ++e) {
+    s->get_2d_set(e, 0, set.data());
+    float closest = 1;
+    for (uint32_t i = 0; i < 25; ++i)
+      for (uint32_t j = i + 1; j < 25; ++j) {
+        const float dx = torus_distance(set[i].x, set[j].x), dy = torus_distance(set[i].y, set[j].y);
+        closest = std::min(closest, std::sqrt(dx * dx + dy * dy));
+      }
+    EXPECT_GT(closest, 0.08f) << e;
+  }
+}
+
 }  // namespace
 }  // namespace obscura
