@@ -31,7 +31,7 @@ find_path(STB_INCLUDE_DIR stb/stb_image.h REQUIRED)
 
 # The core library: one source list per subsystem, in pipeline order (layers only point down).
 set(OBSCURA_SOURCES)
-foreach(subsystem core image geometry scene accel sampling obscurance render bake)
+foreach(subsystem core image geometry scene accel sampling obscurance render bake study)
   include(src/${subsystem}/sources.cmake)
 endforeach()
 add_library(obscura_lib STATIC ${OBSCURA_SOURCES})

@@ -11,7 +11,7 @@ function(obscura_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
-foreach(subsystem core image geometry scene accel sampling obscurance render bake cli fuzz)
+foreach(subsystem core image geometry scene accel sampling obscurance render bake study cli fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${subsystem}/tests.cmake)
     include(${subsystem}/tests.cmake)
   endif()

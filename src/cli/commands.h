@@ -14,5 +14,6 @@ Command add_bake_command(CLI::App& app);
 Command add_probe_command(CLI::App& app);
 Command add_diff_command(CLI::App& app);
 Command add_info_command(CLI::App& app);
+Command add_study_command(CLI::App& app);
 
 }  // namespace obscura::cli

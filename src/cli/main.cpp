@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
       {"probe", cli::add_probe_command(app)},
       {"diff", cli::add_diff_command(app)},
       {"info", cli::add_info_command(app)},
+      {"study", cli::add_study_command(app)},
   };
   try {
     app.parse(argc, argv);

@@ -1,0 +1,185 @@
+// obscura study samplers SCENE: the sampler comparison of section 4.5 (fig. 4.5-4.8), as a CSV,
+// a chart, error and variance maps, and an efficiency table on stdout.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <regex>
+
+#include "accel/embree_device.h"
+#include "accel/ray_scene.h"
+#include "cli/commands.h"
+#include "cli/progress_bar.h"
+#include "cli/scene_setup.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "sampling/sampler.h"
+#include "study/charts.h"
+#include "study/sampler_study.h"
+
+namespace obscura::cli {
+
+namespace {
+
+struct StudyOptions {
+  std::string scene, out = "study", resolution = "160x120";
+  std::vector<uint32_t> samples{4, 9, 16, 25, 36};
+  std::vector<std::string> samplers;
+  uint32_t runs = 10, reference_rays = 4096;
+  std::optional<uint32_t> threads;
+  std::optional<uint64_t> seed;
+  std::optional<float> dmax;
+  std::optional<std::string> rho, color_bleeding;
+  bool progress = false;
+};
+
+// The 99th percentile of the hit pixels' values: a colour scale that one hot pixel cannot flatten.
+float percentile99(const std::vector<float>& values, const std::vector<bool>& mask) {
+  std::vector<float> v;
+  for (size_t i = 0; i < values.size(); ++i)
+    if (mask[i]) v.push_back(values[i]);
+  if (v.empty()) return 0;
+  const size_t k = std::min(v.size() - 1, static_cast<size_t>(0.99 * v.size()));
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[k];
+}
+
+int run_study(const StudyOptions& o) {
+  SamplerStudySettings study;
+  std::smatch m;
+  static const std::regex size_re("([0-9]{1,5})x([0-9]{1,5})");
+  if (!std::regex_match(o.resolution, m, size_re))
+    throw InputError("", "--resolution", "'" + o.resolution + "' is not WIDTHxHEIGHT (e.g. 160x120)");
+  study.width = std::stoul(m[1]);
+  study.height = std::stoul(m[2]);
+  study.samplers = o.samplers;
+  study.sample_counts = o.samples;
+  study.runs = o.runs;
+  study.reference_rays = o.reference_rays;
+  validate(study);  // before the (slow) scene load
+
+  LoadedScene loaded = load_for_command(o.scene);
+  ObscuranceSettings& obscurance = loaded.obscurance;
+  if (o.dmax) obscurance.dmax = *o.dmax;
+  if (o.rho) obscurance.rho = *o.rho;
+  if (o.color_bleeding) obscurance.color_bleeding = *o.color_bleeding == "on";
+  study.seed = o.seed ? *o.seed : loaded.render.seed;
+  study.threads = o.threads ? *o.threads : loaded.render.threads;
+  validate(obscurance);
+
+  EmbreeDevice device(study.threads);
+  const RayScene scene(device, loaded.scene);
+  Progress progress;
+  cancel_on_interrupt(progress);
+  const std::filesystem::path out(o.out);
+  SamplerStudyResult r;
+  {
+    ProgressBar bar(progress, "study", o.progress);
+    r = run_sampler_study(scene, loaded.camera, study, obscurance, out, &progress);
+  }
+
+  // CSV: one row per (sampler, count).
+  const SamplerStudyCell* base = nullptr;
+  std::string csv = "scene,sampler,samples,runs,width,height,mse,mse_stderr,seconds_per_image,rays_per_image,"
+                    "efficiency,efficiency_vs_random\n";
+  for (const SamplerStudyCell& c : r.cells) {
+    base = r.find("random", c.samples);
+    char line[512];
+    std::snprintf(line, sizeof line, "\"%s\",%s,%u,%u,%u,%u,%.6g,%.6g,%.6g,%.0f,%.6g,%s\n", loaded.scene.source.c_str(),
+                  c.sampler.c_str(), c.samples, study.runs, r.width, r.height, c.mse, c.mse_stderr, c.seconds, c.rays,
+                  c.efficiency(), base ? std::to_string(c.efficiency() / base->efficiency()).c_str() : "");
+    csv += line;
+  }
+  write_file_atomically(out / "samplers.csv", csv);
+
+  // Maps: per sample count one colour scale for every sampler (random's 99th percentile), so the
+  // maps of one count compare directly; the variance map of one ray's value (fig. 4.8).
+  std::vector<bool> mask(r.reference.size());
+  for (size_t i = 0; i < mask.size(); ++i) mask[i] = r.ray_variance[i] > 0 || r.reference[i].r > 0 || r.reference[i].g > 0 || r.reference[i].b > 0;
+  std::filesystem::create_directories(out / "maps");
+  std::string scales = "samples,mse_map_scale_max\n";
+  for (uint32_t n : study.sample_counts) {
+    const SamplerStudyCell* ref = r.find("random", n);
+    float vmax = percentile99(ref ? ref->mse_map : r.cells.front().mse_map, mask);
+    scales += std::to_string(n) + "," + std::to_string(vmax) + "\n";
+    for (const SamplerStudyCell& c : r.cells)
+      if (c.samples == n)
+        write_false_colour_png(out / "maps" / ("mse_" + c.sampler + "_" + std::to_string(n) + ".png"), c.mse_map, mask,
+                               r.width, r.height, vmax);
+  }
+  const float vmax = percentile99(r.ray_variance, mask);
+  write_false_colour_png(out / "maps" / "variance.png", r.ray_variance, mask, r.width, r.height, vmax);
+  scales += "variance," + std::to_string(vmax) + "\n";
+  write_file_atomically(out / "maps" / "scales.csv", scales);
+
+  const std::string title = loaded.scene.source.substr(loaded.scene.source.find_last_of('/') + 1) + ", " +
+                            std::to_string(r.width) + "x" + std::to_string(r.height) + ", " +
+                            std::to_string(study.runs) + " runs";
+  const bool chart = write_mse_chart(out / "mse_vs_time", r, title);
+
+  // Table: efficiency 1 / (MSE x time) relative to random at the same count, and their geometric mean.
+  std::printf("%s: %llu hit pixels of %ux%u, %u runs, reference %u stratified rays/hit%s (MSE floor %.2e)\n",
+              loaded.scene.source.c_str(), static_cast<unsigned long long>(r.hit_pixels), r.width, r.height,
+              study.runs, study.reference_rays, r.reference_cached ? ", cached" : "", r.reference_mse);
+  std::printf("\nMSE (x 1e-4) and time per image (ms)\n%-12s", "sampler");
+  for (uint32_t n : study.sample_counts) std::printf("  %17s", ("N=" + std::to_string(n)).c_str());
+  std::printf("\n");
+  std::vector<std::string> names = study.samplers.empty() ? sampler_names() : study.samplers;
+  for (const std::string& s : names) {
+    std::printf("%-12s", s.c_str());
+    for (uint32_t n : study.sample_counts) {
+      const SamplerStudyCell* c = r.find(s, n);
+      std::printf("  %7.3f±%-4.2f %4.0f", c->mse * 1e4, c->mse_stderr * 1e4, c->seconds * 1e3);
+    }
+    std::printf("\n");
+  }
+  if (r.find("random", study.sample_counts.front())) {
+    std::printf("\nefficiency 1/(MSE x time) relative to random\n%-12s", "sampler");
+    for (uint32_t n : study.sample_counts) std::printf("  %6s", ("N=" + std::to_string(n)).c_str());
+    std::printf("  %8s\n", "geomean");
+    for (const std::string& s : names) {
+      std::printf("%-12s", s.c_str());
+      double log_sum = 0;
+      for (uint32_t n : study.sample_counts) {
+        const double rel = r.find(s, n)->efficiency() / r.find("random", n)->efficiency();
+        log_sum += std::log(rel);
+        std::printf("  %6.2f", rel);
+      }
+      std::printf("  %8.2f\n", std::exp(log_sum / study.sample_counts.size()));
+    }
+  }
+  std::printf("\nwrote %s, %s, %s\n", (out / "samplers.csv").c_str(),
+              chart ? (out / "mse_vs_time.png").c_str() : "(no chart)", (out / "maps").c_str());
+  if (!chart)
+    std::fprintf(stderr, "obscura: warning: gnuplot not found, chart not drawn; %s is ready for it "
+                         "(scripts/setup installs gnuplot-nox)\n", (out / "mse_vs_time.gp").c_str());
+  return 0;
+}
+
+}  // namespace
+
+Command add_study_command(CLI::App& app) {
+  auto o = std::make_shared<StudyOptions>();
+  CLI::App* study = app.add_subcommand("study", "Experiments over the estimator (section 4.5)");
+  study->require_subcommand(1);
+  CLI::App* c = study->add_subcommand("samplers", "MSE against time of every hemisphere sampler (fig. 4.5-4.8)");
+  c->add_option("scene", o->scene, "Scene: builtin:NAME, a .json scene, or a mesh file")->required();
+  c->add_option("--samples", o->samples, "Obscurance rays per hit, comma-separated (default 4,9,16,25,36)")
+      ->delimiter(',');
+  c->add_option("--samplers", o->samplers, "Samplers to compare, comma-separated (default: all)")
+      ->delimiter(',')
+      ->check(CLI::IsMember(sampler_names()));
+  c->add_option("--runs", o->runs, "Images per sampler and count, each with its own seed (default 10)");
+  c->add_option("--reference-rays", o->reference_rays, "Stratified rays per hit of the reference (default 4096)");
+  c->add_option("--resolution", o->resolution, "Image size WIDTHxHEIGHT (default 160x120)");
+  c->add_option("--dmax", o->dmax, "Maximum obscurance distance (default: 0.4 x the scene's largest extent)");
+  c->add_option("--rho", o->rho, "Falloff rho(d): sqrt (default), exp, step, linear")
+      ->check(CLI::IsMember({"sqrt", "exp", "step", "linear"}));
+  c->add_option("--color-bleeding", o->color_bleeding, "on (default) or off")->check(CLI::IsMember({"on", "off"}));
+  c->add_option("--seed", o->seed, "Base seed (default 0); run k uses a seed derived from (seed, k)");
+  c->add_option("--threads", o->threads, "Worker threads (default: all cores)");
+  c->add_option("--out", o->out, "Output folder, also the reference cache (default ./study)");
+  c->add_flag("--progress", o->progress, "Draw the progress bar even when stderr is not a terminal");
+  return [o] { return run_study(*o); };
+}
+
+}  // namespace obscura::cli

@@ -1,0 +1,4 @@
+list(APPEND OBSCURA_SOURCES
+  src/study/charts.cpp
+  src/study/sampler_study.cpp
+)

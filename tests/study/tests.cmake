@@ -1,0 +1,1 @@
+obscura_test(study_tests study/convergence_test.cpp study/sampler_study_test.cpp)
