@@ -26,7 +26,9 @@ struct RenderOptions {
   std::string scene;
   std::optional<std::string> integrator;
   std::optional<uint32_t> spp, obs_rays, threads, width, height, max_depth;
-  std::optional<float> ao_distance;
+  std::optional<float> ao_distance, target_error;
+  std::optional<uint32_t> max_rays;
+  bool adaptive = false;
   std::vector<std::string> outputs;
   std::string stats_json;
   float exposure = 0;
@@ -49,6 +51,10 @@ int run_render(const RenderOptions& o) {
   if (o.height) render.height = *o.height;
   if (o.max_depth) render.max_depth = *o.max_depth, render.max_path_length = *o.max_depth;
   if (o.ao_distance) render.ao_distance = *o.ao_distance;
+  if (o.adaptive) obscurance.target_error = *o.target_error;  // CLI11 makes --adaptive need it
+  if (o.max_rays) obscurance.max_rays = *o.max_rays;
+  if (obscurance.target_error && render.integrator != "obscurance")
+    throw InputError("", "--adaptive", "adaptive sampling is for the obscurance integrator, not " + render.integrator);
   validate(render);
   validate(obscurance);
   std::vector<std::string> outputs = o.outputs.empty() ? std::vector<std::string>{"render.png"} : o.outputs;
@@ -91,6 +97,16 @@ int run_render(const RenderOptions& o) {
                format_count(result.rays.camera).c_str(), format_count(result.rays.shadow).c_str(),
                format_count(result.rays.obscurance).c_str(), format_count(result.rays.specular).c_str(),
                format_count(result.rays.bounce).c_str(), mrays);
+  if (obscurance.target_error && render.integrator == "obscurance") {
+    const nlohmann::json a = result.rays.adaptive_json(obscurance.rays);
+    std::fprintf(stderr,
+                 "obscura: adaptive: %s estimates, target error %g, obscurance rays per estimate: mean %.1f, "
+                 "p10 %u, median %u, p90 %u, p99 %u, max %u (cap %u)\n",
+                 format_count(a["estimates"].get<uint64_t>()).c_str(), *obscurance.target_error,
+                 a["mean_rays"].get<double>(), a["p10_rays"].get<uint32_t>(), a["p50_rays"].get<uint32_t>(),
+                 a["p90_rays"].get<uint32_t>(), a["p99_rays"].get<uint32_t>(), a["max_rays"].get<uint32_t>(),
+                 obscurance.max_rays / obscurance.rays * obscurance.rays);
+  }
   if (result.dropped_samples)
     std::fprintf(stderr, "obscura: warning: %llu samples were NaN or infinite and were left out\n",
                  static_cast<unsigned long long>(result.dropped_samples));
@@ -112,6 +128,7 @@ int run_render(const RenderOptions& o) {
         {"outputs", outputs},
         {"settings", {{"render", to_json(render)}, {"obscurance", to_json(obscurance)}}}};
     if (result.lightshot) stats["lightshot"] = to_json(*result.lightshot);
+    if (obscurance.target_error) stats["adaptive"] = result.rays.adaptive_json(obscurance.rays);
     write_file_atomically(o.stats_json, stats.dump(2) + "\n");
   }
   return 0;
@@ -138,6 +155,14 @@ Command add_render_command(CLI::App& app) {
   c->add_option("--exposure", o->exposure, "PNG exposure in stops (default 0)");
   c->add_option("--png-aov", o->png_aov, "AOV written to PNG outputs (default final; e.g. obscurance, indirect)");
   c->add_flag("--progress", o->progress, "Draw the progress bar even when stderr is not a terminal");
+  CLI::Option* adaptive =
+      c->add_flag("--adaptive", o->adaptive, "Adaptive obscurances: batches of --obs-rays until the standard error of W "
+                                             "is below --target-error (section 8.3.1)");
+  CLI::Option* target = c->add_option("--target-error", o->target_error, "Standard error of W to stop at (with --adaptive)");
+  CLI::Option* max_rays = c->add_option("--max-rays", o->max_rays, "Most obscurance rays per hit with --adaptive (default 256)");
+  adaptive->needs(target);
+  target->needs(adaptive);
+  max_rays->needs(adaptive);
   o->estimator.add_to(*c);
   return [o] { return run_render(*o); };
 }

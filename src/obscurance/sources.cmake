@@ -1,4 +1,5 @@
 list(APPEND OBSCURA_SOURCES
+  src/obscurance/adaptive_estimator.cpp
   src/obscurance/ambient.cpp
   src/obscurance/estimator.cpp
   src/obscurance/falloff.cpp

@@ -22,7 +22,9 @@ ObscuranceIntegrator::ObscuranceIntegrator(const IntegratorInputs& inputs)
       estimator_(std::make_unique<ObscuranceEstimator>(inputs.scene, *falloff_, *obscurance_sampler_, inputs.dmax,
                                                         inputs.obscurance.color_bleeding,
                                                         inputs.average_reflectivity,
-                                                        nondiffuse_settings(inputs.obscurance))) {}
+                                                        nondiffuse_settings(inputs.obscurance))) {
+  if (inputs.obscurance.target_error) adaptive_ = std::make_unique<AdaptiveObscuranceEstimator>(*estimator_);
+}
 
 Rgb ObscuranceIntegrator::expanded_direct(Vec3 p, Vec3 ng, Vec3 ns, Rgb r, RayCounts& counts) const {
   // Radiance R / pi * sum of Phi_v cos_p cos_v / d^2, with d^2 clamped at (dmax / 10)^2 so that
@@ -87,7 +89,11 @@ void ObscuranceIntegrator::trace(const Ray& camera_ray, uint64_t pixel, uint32_t
       const Vec2 u_light = pixel_sampler_->get_2d(pixel, sample, dim + Dim::LightPoint);
       const float u_select = pixel_sampler_->get_1d(pixel, sample, dim + Dim::LightSelect);
       const Rgb direct = in_.lights.direct_lambert(sp.position, ng, ns, r, u_select, u_light, false, 1.0f, counts);
-      const ObscuranceEstimate w = estimator_->estimate(sp.position, ng, ns, element, Dim::Obscurance);
+      const ObscuranceEstimate w =
+          adaptive_ ? adaptive_->estimate(sp.position, ng, ns, element, Dim::Obscurance, *in_.obscurance.target_error,
+                                          in_.obscurance.max_rays)
+                    : estimator_->estimate(sp.position, ng, ns, element, Dim::Obscurance);
+      if (adaptive_) counts.record_batches(w.rays / adaptive_->batch_rays());
       counts.obscurance += w.traced;
       Rgb indirect = r * in_.ambient_intensity * w.w;
       if (in_.vpls) indirect += expanded_direct(sp.position, ng, ns, r, counts);

@@ -6,6 +6,7 @@
 
 #include <memory>
 
+#include "obscurance/adaptive_estimator.h"
 #include "obscurance/estimator.h"
 #include "render/integrator.h"
 
@@ -26,6 +27,7 @@ class ObscuranceIntegrator final : public Integrator {
   std::unique_ptr<Sampler> pixel_sampler_, obscurance_sampler_, inner_sampler_;
   std::unique_ptr<Falloff> falloff_;
   std::unique_ptr<ObscuranceEstimator> estimator_;
+  std::unique_ptr<AdaptiveObscuranceEstimator> adaptive_;  // set with obscurance.target_error
 };
 
 }  // namespace obscura

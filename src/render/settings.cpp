@@ -40,7 +40,7 @@ Rgb get_rgb(const nlohmann::json& j, const std::string& key, const std::string& 
 void read_settings(const nlohmann::json& j, const std::string& path, const std::string& file, ObscuranceSettings& s) {
   check_known_keys(j, path,
                    {"rays", "dmax", "rho", "color_bleeding", "average_reflectivity", "ambient_intensity", "nondiffuse",
-                    "translucent_occluder", "ambient", "lightshot_paths", "expand_direct", "vpls"},
+                    "translucent_occluder", "ambient", "lightshot_paths", "expand_direct", "vpls", "target_error", "max_rays"},
                    file);
   if (j.contains("rays")) s.rays = get<uint32_t>(j, "rays", path, file);
   if (j.contains("dmax")) s.dmax = get<float>(j, "dmax", path, file);
@@ -54,6 +54,8 @@ void read_settings(const nlohmann::json& j, const std::string& path, const std::
   if (j.contains("lightshot_paths")) s.lightshot_paths = get<uint32_t>(j, "lightshot_paths", path, file);
   if (j.contains("expand_direct")) s.expand_direct = get<bool>(j, "expand_direct", path, file);
   if (j.contains("vpls")) s.vpls = get<uint32_t>(j, "vpls", path, file);
+  if (j.contains("target_error")) s.target_error = get<float>(j, "target_error", path, file);
+  if (j.contains("max_rays")) s.max_rays = get<uint32_t>(j, "max_rays", path, file);
 }
 
 void read_settings(const nlohmann::json& j, const std::string& path, const std::string& file, RenderSettings& s) {
@@ -84,6 +86,7 @@ nlohmann::json to_json(const ObscuranceSettings& s) {
   j["lightshot_paths"] = s.lightshot_paths;
   j["expand_direct"] = s.expand_direct;
   j["vpls"] = s.vpls;
+  if (s.target_error) j["target_error"] = *s.target_error, j["max_rays"] = s.max_rays;
   return j;
 }
 
@@ -112,6 +115,12 @@ void validate(const ObscuranceSettings& s) {
     throw InputError("", "ambient", "unknown ambient term '" + s.ambient + "' (choose analytic, lightshot)");
   if (s.lightshot_paths == 0) throw InputError("", "lightshot_paths", "must be at least 1");
   if (s.vpls == 0) throw InputError("", "vpls", "must be at least 1");
+  if (s.target_error && !(std::isfinite(*s.target_error) && *s.target_error > 0))
+    throw InputError("", "target-error", "must be a positive number");
+  if (s.target_error && s.max_rays < s.rays)
+    throw InputError("", "max-rays", "must be at least the batch size (--obs-rays, " + std::to_string(s.rays) + ")");
+  if (s.target_error && s.max_rays / s.rays > 1u << 20)
+    throw InputError("", "max-rays", "at most 2^20 batches per hit");
 }
 
 void validate(const RenderSettings& s) {

@@ -31,6 +31,10 @@ struct ObscuranceSettings {
   // each lighting diffuse points within dmax (obscurance integrator only).
   bool expand_direct = false;
   uint32_t vpls = 256;
+  // Adaptive sampling (8.3.1): when set, `rays` is the batch size and batches stop once the
+  // standard error of W is below target_error, or before max_rays would be passed.
+  std::optional<float> target_error;
+  uint32_t max_rays = 256;
 };
 
 struct RenderSettings {
