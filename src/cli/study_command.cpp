@@ -79,13 +79,14 @@ int run_study(const StudyOptions& o) {
 
   // CSV: one row per (sampler, count).
   const SamplerStudyCell* base = nullptr;
-  std::string csv = "scene,sampler,samples,runs,width,height,mse,mse_stderr,seconds_per_image,rays_per_image,"
-                    "efficiency,efficiency_vs_random\n";
+  std::string csv = "scene,sampler,samples,runs,width,height,mse,mse_stderr,cpu_seconds_per_image,"
+                    "wall_seconds_per_image,rays_per_image,efficiency,efficiency_vs_random\n";
   for (const SamplerStudyCell& c : r.cells) {
     base = r.find("random", c.samples);
     char line[512];
-    std::snprintf(line, sizeof line, "\"%s\",%s,%u,%u,%u,%u,%.6g,%.6g,%.6g,%.0f,%.6g,%s\n", loaded.scene.source.c_str(),
-                  c.sampler.c_str(), c.samples, study.runs, r.width, r.height, c.mse, c.mse_stderr, c.seconds, c.rays,
+    std::snprintf(line, sizeof line, "\"%s\",%s,%u,%u,%u,%u,%.6g,%.6g,%.6g,%.6g,%.0f,%.6g,%s\n",
+                  loaded.scene.source.c_str(), c.sampler.c_str(), c.samples, study.runs, r.width, r.height, c.mse,
+                  c.mse_stderr, c.seconds, c.wall_seconds, c.rays,
                   c.efficiency(), base ? std::to_string(c.efficiency() / base->efficiency()).c_str() : "");
     csv += line;
   }
@@ -120,7 +121,7 @@ int run_study(const StudyOptions& o) {
   std::printf("%s: %llu hit pixels of %ux%u, %u runs, reference %u stratified rays/hit%s (MSE floor %.2e)\n",
               loaded.scene.source.c_str(), static_cast<unsigned long long>(r.hit_pixels), r.width, r.height,
               study.runs, study.reference_rays, r.reference_cached ? ", cached" : "", r.reference_mse);
-  std::printf("\nMSE (x 1e-4) and time per image (ms)\n%-12s", "sampler");
+  std::printf("\nMSE (x 1e-4) and CPU time per image (ms, median over runs)\n%-12s", "sampler");
   for (uint32_t n : study.sample_counts) std::printf("  %17s", ("N=" + std::to_string(n)).c_str());
   std::printf("\n");
   std::vector<std::string> names = study.samplers.empty() ? sampler_names() : study.samplers;

@@ -24,15 +24,19 @@ uint64_t perm_key(uint64_t key) { return hash_combine(key, 2); }
 }  // namespace
 
 uint32_t owen_scramble(uint32_t value, uint64_t key, uint32_t levels) {
+  // One SplitMix finaliser per node of the tree: (level, prefix) is injective in the low 38 bits,
+  // the key (already a hash) fills the rest, and mix64 is a bijection with full avalanche, so
+  // every node gets its own well-mixed bit with one mix instead of hash_combine's two (the
+  // scramble is up to 14 node hashes per point, a visible share of an image's time).
   uint32_t out = 0;
   for (uint32_t d = 0; d < levels; ++d) {
     const uint32_t prefix = d == 0 ? 0u : value >> (32 - d);  // the d digits above digit d
-    const uint32_t flip = static_cast<uint32_t>(hash_combine(key, (uint64_t{d} << 32) | prefix) >> 63);
+    const uint32_t flip = static_cast<uint32_t>(mix64(key ^ ((uint64_t{d} << 32) | prefix)) >> 63);
     out |= (((value >> (31 - d)) & 1u) ^ flip) << (31 - d);
   }
   if (levels < 32) {
     const uint32_t prefix = levels == 0 ? 0u : value >> (32 - levels);
-    const uint32_t low = static_cast<uint32_t>(hash_combine(key, (uint64_t{levels} << 32) | prefix) >> 32);
+    const uint32_t low = static_cast<uint32_t>(mix64(key ^ ((uint64_t{levels} << 32) | prefix)) >> 32);
     out |= low & (0xffffffffu >> levels);
   }
   return out;

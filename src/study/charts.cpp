@@ -89,7 +89,7 @@ bool write_mse_chart(const std::filesystem::path& stem, const SamplerStudyResult
       "set title " + gnuplot_quote(title) + "\n"
       "set logscale xy\n"
       "set format y '10^{%L}'\n"
-      "set xlabel 'time per image (s)'\n"
+      "set xlabel 'CPU time per image (s)'\n"
       "set ylabel 'MSE of W (mean over pixels)'\n"
       "set key top right box opaque samplen 2\n"
       "set grid xtics ytics mxtics mytics lc rgb '#e0e0e0' lw 0.8\n"

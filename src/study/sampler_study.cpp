@@ -2,8 +2,10 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <sys/resource.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -49,8 +51,15 @@ struct ImagePass {
   std::vector<Rgb> w;
   std::vector<float> ray_variance;
   uint64_t rays = 0;
-  double seconds = 0;
+  double seconds = 0;      // wall time
+  double cpu_seconds = 0;  // CPU time of the whole process (user + system) over the pass
 };
+
+double process_cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
 
 // W at every hit pixel with one sampler, on the study's arena; element = pixel index.
 ImagePass obscurance_pass(const std::vector<PrimaryHit>& hits, const ObscuranceEstimator& estimator,
@@ -61,6 +70,7 @@ ImagePass obscurance_pass(const std::vector<PrimaryHit>& hits, const ObscuranceE
   if (keep_variance) pass.ray_variance.assign(hits.size(), 0.0f);
   std::atomic<uint64_t> rays{0};
   const auto start = std::chrono::steady_clock::now();
+  const double cpu_start = process_cpu_seconds();
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<uint32_t>(0, height, 1), [&](const tbb::blocked_range<uint32_t>& r) {
       uint64_t row_rays = 0;
@@ -85,6 +95,7 @@ ImagePass obscurance_pass(const std::vector<PrimaryHit>& hits, const ObscuranceE
   });
   if (progress && progress->cancel) throw Cancelled();
   pass.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  pass.cpu_seconds = process_cpu_seconds() - cpu_start;
   pass.rays = rays;
   return pass;
 }
@@ -123,6 +134,12 @@ std::string hex64(uint64_t v) {
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
   return buf;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 uint64_t hash_string(const std::string& text) {
@@ -221,35 +238,44 @@ SamplerStudyResult run_sampler_study(const RayScene& scene, const Camera& camera
     if (hits[i].valid) floor += result.ray_variance[i] / study.reference_rays;
   result.reference_mse = floor / result.hit_pixels;
 
-  for (const std::string& sampler_name : study.samplers)
-    for (uint32_t n : study.sample_counts) {
-      SamplerStudyCell cell;
-      cell.sampler = sampler_name;
-      cell.samples = n;
-      cell.mse_map.assign(hits.size(), 0.0f);
-      std::vector<double> mse_runs;
-      for (uint32_t run = 0; run < study.runs; ++run) {
-        const auto sampler = make_sampler(sampler_name, n, hash_combine(study.seed, run));
-        const ObscuranceEstimator estimator(scene, *falloff, *sampler, dmax, obscurance.color_bleeding, rave);
-        const ImagePass pass = obscurance_pass(hits, estimator, arena, study.width, study.height, progress, false);
-        double sum = 0;
-        for (size_t i = 0; i < hits.size(); ++i) {
-          if (!hits[i].valid) continue;
-          const double e2 = squared_error(pass.w[i], result.reference[i]);
-          sum += e2;
-          cell.mse_map[i] += static_cast<float>(e2 / study.runs);
-        }
-        mse_runs.push_back(sum / result.hit_pixels);
-        cell.seconds += pass.seconds / study.runs;
-        cell.rays += double(pass.rays) / study.runs;
+  // Runs outermost, so every sampler sees the same stretch of machine load: on a shared machine
+  // the load changes over minutes, and running one sampler's runs back to back would hand it
+  // whatever load that stretch had.
+  const size_t cells = study.samplers.size() * study.sample_counts.size();
+  std::vector<std::vector<double>> mse_runs(cells), cpu_runs(cells), wall_runs(cells);
+  result.cells.resize(cells);
+  for (uint32_t run = 0; run < study.runs; ++run)
+    for (size_t k = 0; k < cells; ++k) {
+      SamplerStudyCell& cell = result.cells[k];
+      cell.sampler = study.samplers[k / study.sample_counts.size()];
+      cell.samples = study.sample_counts[k % study.sample_counts.size()];
+      if (run == 0) cell.mse_map.assign(hits.size(), 0.0f);
+      const auto sampler = make_sampler(cell.sampler, cell.samples, hash_combine(study.seed, run));
+      const ObscuranceEstimator estimator(scene, *falloff, *sampler, dmax, obscurance.color_bleeding, rave);
+      const ImagePass pass = obscurance_pass(hits, estimator, arena, study.width, study.height, progress, false);
+      double sum = 0;
+      for (size_t i = 0; i < hits.size(); ++i) {
+        if (!hits[i].valid) continue;
+        const double e2 = squared_error(pass.w[i], result.reference[i]);
+        sum += e2;
+        cell.mse_map[i] += static_cast<float>(e2 / study.runs);
       }
-      const double mean = std::accumulate(mse_runs.begin(), mse_runs.end(), 0.0) / study.runs;
-      double var = 0;
-      for (double m : mse_runs) var += (m - mean) * (m - mean);
-      cell.mse = mean;
-      cell.mse_stderr = std::sqrt(var / (study.runs - 1) / study.runs);
-      result.cells.push_back(std::move(cell));
+      mse_runs[k].push_back(sum / result.hit_pixels);
+      cpu_runs[k].push_back(pass.cpu_seconds);
+      wall_runs[k].push_back(pass.seconds);
+      cell.rays += double(pass.rays) / study.runs;
     }
+  for (size_t k = 0; k < cells; ++k) {
+    SamplerStudyCell& cell = result.cells[k];
+    const std::vector<double>& m = mse_runs[k];
+    const double mean = std::accumulate(m.begin(), m.end(), 0.0) / study.runs;
+    double var = 0;
+    for (double v : m) var += (v - mean) * (v - mean);
+    cell.mse = mean;
+    cell.mse_stderr = std::sqrt(var / (study.runs - 1) / study.runs);
+    cell.seconds = median(cpu_runs[k]);
+    cell.wall_seconds = median(wall_runs[k]);
+  }
   return result;
 }
 

@@ -33,7 +33,9 @@ struct SamplerStudyCell {
   uint32_t samples = 0;
   double mse = 0;             // mean over runs of the image MSE (mean over hit pixels and RGB)
   double mse_stderr = 0;      // standard error of that mean (spread over the runs)
-  double seconds = 0;         // mean wall time per image (obscurance rays only)
+  double seconds = 0;         // median CPU time per image (all threads, obscurance rays only): on a
+                              // shared machine CPU time barely moves with load, wall time does
+  double wall_seconds = 0;    // median wall time per image
   double rays = 0;            // mean rays traced per image
   std::vector<float> mse_map; // per pixel, mean over runs of the squared error (0 where no hit)
   double efficiency() const { return 1.0 / (mse * seconds); }
