@@ -115,7 +115,20 @@ int run_study(const StudyOptions& o) {
   const std::string title = loaded.scene.source.substr(loaded.scene.source.find_last_of('/') + 1) + ", " +
                             std::to_string(r.width) + "x" + std::to_string(r.height) + ", " +
                             std::to_string(study.runs) + " runs";
-  const bool chart = write_mse_chart(out / "mse_vs_time", r, title);
+  bool chart = write_mse_chart(out / "mse_vs_time", r, title);
+  // Paper figures of the maps: every sampler's MSE at the middle sample count on one scale
+  // (fig. 4.6), and the per-ray variance (fig. 4.8).
+  const uint32_t mid = study.sample_counts[study.sample_counts.size() / 2];
+  std::vector<MapPanel> panels;
+  for (const SamplerStudyCell& c : r.cells)
+    if (c.samples == mid) panels.push_back({c.sampler, &c.mse_map});
+  const SamplerStudyCell* mid_random = r.find("random", mid);
+  const float mid_vmax = percentile99(mid_random ? mid_random->mse_map : panels.front().values[0], mask);
+  if (chart)
+    chart = write_map_figure(out / ("mse_maps_" + std::to_string(mid)), panels, mask, r.width, r.height, mid_vmax,
+                             title + ", MSE per pixel at N = " + std::to_string(mid), "MSE", 3) &&
+            write_map_figure(out / "variance_map", {{"variance of one ray's W", &r.ray_variance}}, mask, r.width,
+                             r.height, vmax, title, "variance", 1);
 
   // Table: efficiency 1 / (MSE x time) relative to random at the same count, and their geometric mean.
   std::printf("%s: %llu hit pixels of %ux%u, %u runs, reference %u stratified rays/hit%s (MSE floor %.2e)\n",
@@ -149,7 +162,8 @@ int run_study(const StudyOptions& o) {
     }
   }
   std::printf("\nwrote %s, %s, %s\n", (out / "samplers.csv").c_str(),
-              chart ? (out / "mse_vs_time.png").c_str() : "(no chart)", (out / "maps").c_str());
+              chart ? (out / "mse_vs_time.png, mse_maps_N.png, variance_map.png").c_str() : "(no charts)",
+              (out / "maps").c_str());
   if (!chart)
     std::fprintf(stderr, "obscura: warning: gnuplot not found, chart not drawn; %s is ready for it "
                          "(scripts/setup installs gnuplot-nox)\n", (out / "mse_vs_time.gp").c_str());

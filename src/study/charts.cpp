@@ -1,5 +1,6 @@
 #include "study/charts.h"
 
+#include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
 
@@ -9,6 +10,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 
 #include "core/error.h"
 #include "image/image_io.h"
@@ -30,8 +32,12 @@ constexpr int kRampSize = sizeof(kRamp) / sizeof(kRamp[0]);
 // A string gnuplot reads back verbatim: single quotes, with ' written twice.
 std::string gnuplot_quote(const std::string& s) {
   std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
-  return out + "'";
+  for (char c : s) {
+    out.push_back(c);
+    if (c == '\'') out.push_back(c);
+  }
+  out.push_back('\'');
+  return out;
 }
 
 void write_text(const std::filesystem::path& path, const std::string& text) {
@@ -58,6 +64,101 @@ void write_false_colour_png(const std::filesystem::path& path, const std::vector
   const float inv = vmax > 0 ? 1.0f / vmax : 0.0f;
   for (size_t i = 0; i < layer.pixels.size(); ++i) layer.pixels[i] = mask[i] ? false_colour(values[i] * inv) : Rgb(1.0f);
   write_png(path.string(), img, "map");
+}
+
+namespace {
+
+// Runs gnuplot on `script` with its messages in `script`.log (it warns about every masked pixel,
+// which is not news); false when it cannot be started, SystemError (with the log) when it fails.
+bool run_gnuplot(const std::filesystem::path& script) {
+  std::string gp_path = script.string(), log_path = gp_path + ".log";
+  char arg0[] = "gnuplot";
+  char* argv[] = {arg0, gp_path.data(), nullptr};
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 2, log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = 0;
+  const int spawned = posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv, environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (spawned != 0) return false;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) throw SystemError(std::string("gnuplot: ") + std::strerror(errno));
+  // posix_spawnp may report a missing program only through the child's exit code 127.
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 127) return false;
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    std::ifstream log(log_path);
+    std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+    if (text.size() > 2000) text.erase(0, text.size() - 2000).insert(0, "...");
+    throw SystemError("gnuplot failed on " + gp_path + ": " + text);
+  }
+  return true;
+}
+
+}  // namespace
+
+bool write_map_figure(const std::filesystem::path& stem, const std::vector<MapPanel>& panels,
+                      const std::vector<bool>& mask, uint32_t width, uint32_t height, float vmax,
+                      const std::string& title, const std::string& scale_label, int columns) {
+  std::filesystem::path gp = stem, png = stem;
+  gp += ".gp";
+  png += ".png";
+  const int rows = (static_cast<int>(panels.size()) + columns - 1) / columns;
+  const int panel_w = 330, panel_h = static_cast<int>(panel_w * double(height) / width), bar = 150, head = 40;
+  std::string script;
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "set terminal pngcairo size %d,%d enhanced font 'DejaVu Sans,12'\n"
+                "set output %s\nset multiplot title %s\n",
+                columns * panel_w + bar, rows * (panel_h + 30) + head, gnuplot_quote(png.string()).c_str(),
+                gnuplot_quote(title).c_str());
+  script += buf;
+  script +=
+      "set palette defined (0 '#440154', 0.1 '#482475', 0.2 '#414487', 0.3 '#355f8d', 0.4 '#2a788e', "
+      "0.5 '#21918c', 0.6 '#22a884', 0.7 '#44bf70', 0.8 '#7ad151', 0.9 '#bddf26', 1 '#fde725')\n"
+      "unset xtics\nunset ytics\nunset border\nunset key\nset size ratio -1\nset datafile missing '-'\n";
+  std::snprintf(buf, sizeof buf, "set cbrange [0:%g]\nset xrange [-0.5:%g]\nset yrange [%g:-0.5]\n", vmax,
+                width - 0.5, height - 0.5);
+  script += buf;
+  for (size_t k = 0; k < panels.size(); ++k) {
+    std::filesystem::path dat = stem;
+    dat += "_";
+    dat += std::to_string(k);
+    dat += ".dat";
+    std::string text;
+    text.reserve(size_t{width} * height * 10);
+    for (uint32_t y = 0; y < height; ++y) {
+      for (uint32_t x = 0; x < width; ++x) {
+        const size_t i = size_t{y} * width + x;
+        char v[32];
+        if (mask[i]) std::snprintf(v, sizeof v, "%s%.4g", x ? " " : "", (*panels[k].values)[i]);
+        else std::snprintf(v, sizeof v, "%s-", x ? " " : "");
+        text += v;
+      }
+      text += "\n";
+    }
+    write_text(dat, text);
+    const int col = static_cast<int>(k) % columns, row = static_cast<int>(k) / columns;
+    const double fw = 1.0 / (columns * panel_w + bar), fh = 1.0 / (rows * (panel_h + 30) + head);
+    // The last map carries the colour bar, placed in screen coordinates right of the grid.
+    std::string colorbox = "unset colorbox";
+    if (k + 1 == panels.size()) {
+      char cb[256];
+      std::snprintf(cb, sizeof cb, "set colorbox user origin %g,0.12 size 0.022,0.7\nset cblabel %s",
+                    columns * panel_w * fw + 0.015, gnuplot_quote(scale_label).c_str());
+      colorbox = cb;
+    }
+    std::snprintf(buf, sizeof buf,
+                  "set origin %g,%g\nset size %g,%g\nset title %s offset 0,-0.5\n%s\n"
+                  "plot %s matrix with image\n",
+                  col * panel_w * fw, 1 - head * fh - (row + 1) * (panel_h + 30) * fh, panel_w * fw,
+                  (panel_h + 30) * fh, gnuplot_quote(panels[k].label).c_str(), colorbox.c_str(),
+                  gnuplot_quote(dat.string()).c_str());
+    script += buf;
+  }
+  script += "unset multiplot\n";
+  write_text(gp, script);
+  return run_gnuplot(gp);
 }
 
 bool write_mse_chart(const std::filesystem::path& stem, const SamplerStudyResult& result, const std::string& title) {
@@ -104,20 +205,7 @@ bool write_mse_chart(const std::filesystem::path& stem, const SamplerStudyResult
     script += entry;
   }
   write_text(gp, script);
-
-  std::string gp_path = gp.string();
-  char arg0[] = "gnuplot";
-  char* argv[] = {arg0, gp_path.data(), nullptr};
-  pid_t pid = 0;
-  if (posix_spawnp(&pid, "gnuplot", nullptr, nullptr, argv, environ) != 0) return false;
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) throw SystemError(std::string("gnuplot: ") + std::strerror(errno));
-  // posix_spawnp may report a missing program only through the child's exit code 127.
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 127) return false;
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw SystemError("gnuplot failed on " + gp.string() + " (exit status " + std::to_string(WEXITSTATUS(status)) + ")");
-  return true;
+  return run_gnuplot(gp);
 }
 
 }  // namespace obscura

@@ -26,4 +26,18 @@ void write_false_colour_png(const std::filesystem::path& path, const std::vector
 // cannot be started; throws SystemError when it runs and fails.
 bool write_mse_chart(const std::filesystem::path& stem, const SamplerStudyResult& result, const std::string& title);
 
+// One labelled map of a panel figure.
+struct MapPanel {
+  std::string label;
+  const std::vector<float>* values;
+};
+
+// A paper figure of maps side by side (`columns` per row) on one false-colour scale [0, vmax]
+// with a labelled colour bar, drawn by gnuplot into `stem`.png from `stem`.gp and one matrix file
+// per map (`stem`_K.dat). Pixels where `mask` is false are left white. Returns false when gnuplot
+// cannot be started, like write_mse_chart.
+bool write_map_figure(const std::filesystem::path& stem, const std::vector<MapPanel>& panels,
+                      const std::vector<bool>& mask, uint32_t width, uint32_t height, float vmax,
+                      const std::string& title, const std::string& scale_label, int columns);
+
 }  // namespace obscura
