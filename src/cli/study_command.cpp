@@ -1,6 +1,7 @@
 // obscura study samplers SCENE: the sampler comparison of section 4.5 (fig. 4.5-4.8), as a CSV,
 // a chart, error and variance maps, and an efficiency table on stdout.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <regex>
@@ -13,6 +14,11 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "sampling/sampler.h"
+#include "image/image_io.h"
+#include "obscurance/ambient.h"
+#include "obscurance/estimator.h"
+#include "render/render_job.h"
+#include "render/sparse_obscurance.h"
 #include "study/charts.h"
 #include "study/sampler_study.h"
 
@@ -31,6 +37,104 @@ struct StudyOptions {
   std::optional<std::string> rho, color_bleeding;
   bool progress = false;
 };
+
+struct SparseOptions {
+  std::string scene, out = "study-sparse", resolution = "320x240", sampler = "halton";
+  uint32_t rays = 64;
+  SparseSettings sparse;
+  std::optional<uint32_t> threads;
+  std::optional<uint64_t> seed;
+  std::optional<float> dmax;
+  std::optional<std::string> rho, color_bleeding;
+  bool progress = false;
+};
+
+void parse_resolution(const std::string& text, uint32_t& width, uint32_t& height) {
+  std::smatch m;
+  static const std::regex size_re("([0-9]{1,5})x([0-9]{1,5})");
+  if (!std::regex_match(text, m, size_re) || std::stoul(m[1]) == 0 || std::stoul(m[2]) == 0)
+    throw InputError("", "--resolution", "'" + text + "' is not WIDTHxHEIGHT (e.g. 160x120)");
+  width = std::stoul(m[1]);
+  height = std::stoul(m[2]);
+}
+
+// Sparse against dense obscurances of the same view: pixels and rays saved, time, and the error
+// the sparse pass reports next to the error it actually has.
+int run_sparse(const SparseOptions& o) {
+  uint32_t width = 0, height = 0;
+  parse_resolution(o.resolution, width, height);
+  if (o.rays == 0) throw InputError("", "--obs-rays", "must be at least 1");
+  LoadedScene loaded = load_for_command(o.scene);
+  ObscuranceSettings& obscurance = loaded.obscurance;
+  if (o.dmax) obscurance.dmax = *o.dmax;
+  if (o.rho) obscurance.rho = *o.rho;
+  if (o.color_bleeding) obscurance.color_bleeding = *o.color_bleeding == "on";
+  validate(obscurance);
+  SparseSettings settings = o.sparse;
+  settings.seed = o.seed ? *o.seed : loaded.render.seed;
+  settings.threads = o.threads ? *o.threads : loaded.render.threads;
+  EmbreeDevice device(settings.threads);
+  const RayScene scene(device, loaded.scene);
+  const float dmax = obscurance.dmax ? *obscurance.dmax : default_dmax(scene.bounds());
+  const auto falloff = make_falloff(obscurance.rho);
+  const auto sampler = make_sampler(o.sampler, o.rays, settings.seed);
+  const ObscuranceEstimator estimator(scene, *falloff, *sampler, dmax, obscurance.color_bleeding,
+                                      resolve_ambient(loaded.scene, obscurance).average_reflectivity);
+  const std::vector<PrimaryHit> hits = primary_hits(scene, loaded.camera, width, height);
+  Progress progress;
+  cancel_on_interrupt(progress);
+  SparseResult sparse;
+  const auto t0 = std::chrono::steady_clock::now();
+  {
+    ProgressBar bar(progress, "sparse", o.progress);
+    sparse = sparse_obscurance(hits, width, height, estimator, Dim::Obscurance, settings, &progress);
+  }
+  const auto t1 = std::chrono::steady_clock::now();
+  // The dense image: every pixel estimated, with the same element keys.
+  SparseSettings dense_settings = settings;
+  dense_settings.spacing = 1;  // every cell a single pixel: everything estimated
+  dense_settings.validation = 0;
+  SparseResult dense;
+  {
+    Progress dense_progress;
+    cancel_on_interrupt(dense_progress);
+    ProgressBar bar(dense_progress, "dense", o.progress);
+    dense = sparse_obscurance(hits, width, height, estimator, Dim::Obscurance, dense_settings, &dense_progress);
+  }
+  const auto t2 = std::chrono::steady_clock::now();
+  double sum = 0, worst = 0;
+  uint64_t hit_pixels = 0;
+  for (size_t i = 0; i < hits.size(); ++i) {
+    hit_pixels += hits[i].valid;
+    if (sparse.kind[i] != 2) continue;
+    const Rgb d = sparse.w[i] - dense.w[i];
+    const double e2 = (double(d.r) * d.r + double(d.g) * d.g + double(d.b) * d.b) / 3;
+    sum += e2;
+    worst = std::max(worst, std::sqrt(e2));
+  }
+  const double actual = sparse.interpolated ? std::sqrt(sum / sparse.interpolated) : 0.0;
+  const double ts = std::chrono::duration<double>(t1 - t0).count(), td = std::chrono::duration<double>(t2 - t1).count();
+  const std::filesystem::path out(o.out);
+  std::filesystem::create_directories(out);
+  Image img(static_cast<int>(width), static_cast<int>(height));
+  img.add_layer("sparse").pixels = sparse.w;
+  img.add_layer("dense").pixels = dense.w;
+  ImageLayer& kind = img.add_layer("kind");
+  for (size_t i = 0; i < hits.size(); ++i) kind.pixels[i] = Rgb(float(sparse.kind[i]));
+  write_exr((out / "sparse.exr").string(), img);
+  write_png((out / "sparse.png").string(), img, "sparse");
+  write_png((out / "dense.png").string(), img, "dense");
+  std::printf("%s %ux%u, %u %s rays per estimate\n", loaded.scene.source.c_str(), width, height, o.rays, o.sampler.c_str());
+  std::printf("sparse: estimated %llu of %llu hit pixels (%.1f %%) + %u validation, interpolated %llu; %.3f s, %.2fM rays\n",
+              static_cast<unsigned long long>(sparse.estimated), static_cast<unsigned long long>(hit_pixels),
+              100.0 * sparse.estimated / hit_pixels, sparse.validation,
+              static_cast<unsigned long long>(sparse.interpolated), ts, sparse.rays / 1e6);
+  std::printf("dense:  %.3f s, %.2fM rays (sparse took %.1f %% of the time)\n", td, dense.rays / 1e6, 100 * ts / td);
+  std::printf("interpolated pixels against dense: RMSE reported %.4f +- %.4f (from the validation pixels), "
+              "actual %.4f, worst pixel %.4f\nwrote %s\n",
+              sparse.rmse, sparse.rmse_stderr, actual, worst, (out / "sparse.exr").c_str());
+  return 0;
+}
 
 // The 99th percentile of the hit pixels' values: a colour scale that one hot pixel cannot flatten.
 float percentile99(const std::vector<float>& values, const std::vector<bool>& mask) {
@@ -174,7 +278,8 @@ int run_study(const StudyOptions& o) {
 
 Command add_study_command(CLI::App& app) {
   auto o = std::make_shared<StudyOptions>();
-  CLI::App* study = app.add_subcommand("study", "Experiments over the estimator (section 4.5)");
+  auto so = std::make_shared<SparseOptions>();
+  CLI::App* study = app.add_subcommand("study", "Experiments over the estimator (sections 4.5, 8.3.1)");
   study->require_subcommand(1);
   CLI::App* c = study->add_subcommand("samplers", "MSE against time of every hemisphere sampler (fig. 4.5-4.8)");
   c->add_option("scene", o->scene, "Scene: builtin:NAME, a .json scene, or a mesh file")->required();
@@ -194,7 +299,25 @@ Command add_study_command(CLI::App& app) {
   c->add_option("--threads", o->threads, "Worker threads (default: all cores)");
   c->add_option("--out", o->out, "Output folder, also the reference cache (default ./study)");
   c->add_flag("--progress", o->progress, "Draw the progress bar even when stderr is not a terminal");
-  return [o] { return run_study(*o); };
+
+  CLI::App* sp = study->add_subcommand("sparse", "Sparse obscurances (8.3.1) against the dense image of one view");
+  sp->add_option("scene", so->scene, "Scene: builtin:NAME, a .json scene, or a mesh file")->required();
+  sp->add_option("--obs-rays", so->rays, "Rays per estimate (default 64)");
+  sp->add_option("--sampler", so->sampler, "Point set (default halton)")->check(CLI::IsMember(sampler_names()));
+  sp->add_option("--resolution", so->resolution, "Image size WIDTHxHEIGHT (default 320x240)");
+  sp->add_option("--spacing", so->sparse.spacing, "Coarsest cell size in pixels, a power of two (default 8)");
+  sp->add_option("--normal-tolerance", so->sparse.normal_tolerance, "1 - cos of the normal angle a cell may span (default 0.03)");
+  sp->add_option("--distance-tolerance", so->sparse.distance_tolerance, "Corner distance a cell may span / dmax (default 0.3)");
+  sp->add_option("--value-tolerance", so->sparse.value_tolerance, "W difference a cell may span (default 0.1)");
+  sp->add_option("--validation", so->sparse.validation, "Interpolated pixels also estimated to measure the error (default 400)");
+  sp->add_option("--dmax", so->dmax, "Maximum obscurance distance");
+  sp->add_option("--rho", so->rho, "Falloff rho(d)")->check(CLI::IsMember({"sqrt", "exp", "step", "linear"}));
+  sp->add_option("--color-bleeding", so->color_bleeding, "on (default) or off")->check(CLI::IsMember({"on", "off"}));
+  sp->add_option("--seed", so->seed, "Seed (default 0)");
+  sp->add_option("--threads", so->threads, "Worker threads (default: all cores)");
+  sp->add_option("--out", so->out, "Output folder (default ./study-sparse)");
+  sp->add_flag("--progress", so->progress, "Draw the progress bar even when stderr is not a terminal");
+  return [o, so, sp] { return sp->parsed() ? run_sparse(*so) : run_study(*o); };
 }
 
 }  // namespace obscura::cli

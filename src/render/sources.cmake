@@ -5,6 +5,8 @@ list(APPEND OBSCURA_SOURCES
   src/render/light_shooting.cpp
   src/render/obscurance_integrator.cpp
   src/render/path_tracer.cpp
+  src/render/primary_hits.cpp
   src/render/render_job.cpp
   src/render/settings.cpp
+  src/render/sparse_obscurance.cpp
 )

@@ -16,7 +16,7 @@
 #include "core/json_values.h"
 #include "image/image_io.h"
 #include "obscurance/estimator.h"
-#include "render/pinhole_camera.h"
+#include "render/primary_hits.h"
 #include "render/render_job.h"
 #include "sampling/hash.h"
 #include "sampling/sampler.h"
@@ -27,25 +27,6 @@ namespace {
 
 // Bumped whenever the reference's meaning changes, so stale caches are never reused.
 constexpr int kReferenceVersion = 1;
-
-struct PrimaryHit {
-  Vec3 p, ng, ns;
-  bool valid = false;
-};
-
-std::vector<PrimaryHit> primary_hits(const RayScene& scene, const Camera& camera, uint32_t width, uint32_t height) {
-  const PinholeCamera pinhole(camera, width, height);
-  std::vector<PrimaryHit> hits(size_t{width} * height);
-  for (uint32_t y = 0; y < height; ++y)
-    for (uint32_t x = 0; x < width; ++x) {
-      const Ray ray = pinhole.generate(x + 0.5f, y + 0.5f);
-      Hit hit;
-      if (!scene.intersect(ray, &hit)) continue;
-      const SurfacePoint sp = scene.surface(ray, hit);
-      hits[size_t{y} * width + x] = {sp.position, sp.geometric_normal, sp.shading_normal, true};
-    }
-  return hits;
-}
 
 struct ImagePass {
   std::vector<Rgb> w;
