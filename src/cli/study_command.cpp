@@ -198,8 +198,7 @@ int run_study(const StudyOptions& o) {
 
   // Maps: per sample count one colour scale for every sampler (random's 99th percentile), so the
   // maps of one count compare directly; the variance map of one ray's value (fig. 4.8).
-  std::vector<bool> mask(r.reference.size());
-  for (size_t i = 0; i < mask.size(); ++i) mask[i] = r.ray_variance[i] > 0 || r.reference[i].r > 0 || r.reference[i].g > 0 || r.reference[i].b > 0;
+  const std::vector<bool>& mask = r.hit;
   std::filesystem::create_directories(out / "maps");
   std::string scales = "samples,mse_map_scale_max\n";
   for (uint32_t n : study.sample_counts) {

@@ -164,7 +164,7 @@ SamplerStudyResult run_sampler_study(const RayScene& scene, const Camera& camera
   result.width = study.width;
   result.height = study.height;
   const std::vector<PrimaryHit> hits = primary_hits(scene, camera, study.width, study.height);
-  for (const PrimaryHit& h : hits) result.hit_pixels += h.valid;
+  for (const PrimaryHit& h : hits) result.hit_pixels += h.valid, result.hit.push_back(h.valid);
   if (result.hit_pixels == 0) throw InputError(scene.scene().source, "", "the camera sees no geometry");
 
   uint64_t total = uint64_t{study.width} * study.height * study.reference_rays;

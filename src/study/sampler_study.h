@@ -44,6 +44,7 @@ struct SamplerStudyCell {
 struct SamplerStudyResult {
   uint32_t width = 0, height = 0;
   uint64_t hit_pixels = 0;
+  std::vector<bool> hit;            // per pixel: the camera ray met geometry
   std::vector<Rgb> reference;       // W per pixel (0 where no hit)
   std::vector<float> ray_variance;  // per pixel, variance of one ray's value (mean over RGB), fig. 4.8
   double reference_mse = 0;         // the reference's own estimated MSE: a floor under every cell's MSE
