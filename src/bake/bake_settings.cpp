@@ -25,6 +25,7 @@ const char* bake_target_name(BakeTarget target) {
 nlohmann::json to_json(const BakeSettings& s) {
   nlohmann::json j = {{"target", bake_target_name(s.target)}, {"rays", s.rays}, {"ao", s.ao}};
   if (!s.objects.empty()) j["objects"] = s.objects;
+  if (s.target_error) j["adaptive"] = {{"target_error", *s.target_error}, {"max_rays", s.max_rays}};
   if (s.target == BakeTarget::Patch) j["patch_size"] = s.patch_size;
   if (s.target == BakeTarget::Atlas) {
     j["texels_per_unit"] = s.atlas.texels_per_unit;
@@ -45,6 +46,13 @@ void validate(const BakeSettings& s) {
     throw InputError("", "--texels-per-unit", "must be a positive number");
   if (s.atlas.resolution < 0 || s.atlas.resolution > 16384)
     throw InputError("", "--resolution", "must be between 1 and 16384");
+  if (s.target_error) {
+    if (s.target == BakeTarget::Patch)
+      throw InputError("", "--adaptive", "adaptive sampling is for vertex and atlas bakes (patches share rays out by area)");
+    if (!(*s.target_error > 0) || !std::isfinite(*s.target_error))
+      throw InputError("", "--target-error", "must be a positive number");
+    if (s.max_rays < s.rays) throw InputError("", "--max-rays", "must be at least --rays (the batch size)");
+  }
   if (s.atlas.uv_set != "auto" && s.atlas.uv_set != "0" && s.atlas.uv_set != "1")
     throw InputError("", "--uv-set", "use auto, 0 or 1");
 }

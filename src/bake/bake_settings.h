@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,7 +26,11 @@ struct BakeSettings {
   bool ao = false;           // also a single-channel ambient occlusion (step rho, no colour, dmax)
   AtlasOptions atlas;        // atlas target only
   std::vector<std::string> objects;  // names of the objects to bake (all others still occlude); empty: all
-  uint32_t invalid_probe_rays = 16;  // atlas: rays per texel that decide whether it starts inside geometry
+  uint32_t invalid_probe_rays = 16;
+  // Adaptive sampling (8.3.1, vertex and atlas targets): `rays` is the batch size, and batches
+  // stop once W's standard error is below target_error, or before max_rays would be passed.
+  std::optional<float> target_error;
+  uint32_t max_rays = 1024;  // atlas: rays per texel that decide whether it starts inside geometry
 };
 
 nlohmann::json to_json(const BakeSettings& s);

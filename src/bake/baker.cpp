@@ -35,6 +35,10 @@ Baker::Baker(const RayScene& scene, const BakeElements& elements, const BakeSett
     step_ = make_falloff("step");
     ao_estimator_ = std::make_unique<ObscuranceEstimator>(scene, *step_, *sampler_, dmax_, false, Rgb(1.0f));
   }
+  if (bake.target_error) {
+    adaptive_ = std::make_unique<AdaptiveObscuranceEstimator>(*estimator_);
+    if (ao_estimator_) ao_adaptive_ = std::make_unique<AdaptiveObscuranceEstimator>(*ao_estimator_);
+  }
   if (elements.target == BakeTarget::Patch) {
     patch_rays_ = patch_ray_budget(elements, bake.rays);
     normals_.resize(scene.scene().objects.size());
@@ -122,7 +126,9 @@ uint64_t Baker::bake_range(size_t first, size_t last, BakeValues& values, const 
     float* ao = bake_.ao ? &values.ao[i] : nullptr;
     const ObscuranceEstimate w = elements_.target == BakeTarget::Patch
                                      ? estimate_patch(i, patch_rays_[i], ao)
-                                     : estimator_->estimate(e.origin, e.geometric_normal, e.normal, i, Dim::Obscurance);
+                                 : adaptive_ ? adaptive_->estimate(e.origin, e.geometric_normal, e.normal, i, Dim::Obscurance,
+                                                                   *bake_.target_error, bake_.max_rays)
+                                             : estimator_->estimate(e.origin, e.geometric_normal, e.normal, i, Dim::Obscurance);
     values.obscurance[i] = w.w;
     values.std_error[i] = w.standard_error();
     values.rays[i] = w.traced;
@@ -130,7 +136,10 @@ uint64_t Baker::bake_range(size_t first, size_t last, BakeValues& values, const 
       if (ao_from_w_) {
         values.ao[i] = w.w.r;
       } else {
-        const ObscuranceEstimate a = ao_estimator_->estimate(e.origin, e.geometric_normal, e.normal, i, Dim::Obscurance);
+        const ObscuranceEstimate a =
+            ao_adaptive_ ? ao_adaptive_->estimate(e.origin, e.geometric_normal, e.normal, i, Dim::Obscurance,
+                                                  *bake_.target_error, bake_.max_rays)
+                         : ao_estimator_->estimate(e.origin, e.geometric_normal, e.normal, i, Dim::Obscurance);
         values.ao[i] = a.w.r;
         values.rays[i] += a.traced;
       }

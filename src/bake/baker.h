@@ -13,6 +13,7 @@
 #include "bake/bake_elements.h"
 #include "bake/bake_settings.h"
 #include "obscurance/ambient.h"
+#include "obscurance/adaptive_estimator.h"
 #include "obscurance/estimator.h"
 #include "render/settings.h"
 
@@ -63,6 +64,7 @@ class Baker {
   std::unique_ptr<Sampler> sampler_;
   std::unique_ptr<Falloff> falloff_, step_;
   std::unique_ptr<ObscuranceEstimator> estimator_, ao_estimator_;
+  std::unique_ptr<AdaptiveObscuranceEstimator> adaptive_, ao_adaptive_;  // with a target error
   std::vector<uint32_t> patch_rays_;
   std::vector<std::vector<Vec3>> normals_;  // per object shading normals (patches), empty: flat
 };

@@ -1,5 +1,6 @@
 // obscura bake SCENE: obscurances per vertex, per patch or per lightmap texel, written for games
 // (glb, PLY, EXR/PNG lightmaps) and for analysis (CSV, JSON summary).
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -40,6 +41,9 @@ struct BakeOptions {
   bool resume = false, progress = false;
   double checkpoint_interval = 30;
   uint32_t invalid_probe_rays = 16;
+  bool adaptive = false;
+  std::optional<float> target_error;
+  std::optional<uint32_t> max_rays;
   std::optional<uint32_t> threads;
   EstimatorOptions estimator;
 };
@@ -84,6 +88,8 @@ int run_bake_command(const BakeOptions& o) {
   bake.ao = o.ao;
   bake.objects = o.objects;
   bake.invalid_probe_rays = o.invalid_probe_rays;
+  if (o.adaptive) bake.target_error = *o.target_error;  // CLI11 makes --adaptive need it
+  if (o.max_rays) bake.max_rays = *o.max_rays;
   bake.atlas.padding = o.padding;
   bake.atlas.uv_set = o.uv_set;
   if (o.texels_per_unit && o.resolution)
@@ -169,6 +175,21 @@ int run_bake_command(const BakeOptions& o) {
       {"IA", to_json_array(ambient.ambient_intensity)},
       {"outputs", o.outputs},
       {"settings", settings}};
+  if (bake.target_error) {
+    // Rays per element, all kinds (W, plus AO and the atlas probe when they are on).
+    std::vector<uint32_t> sorted = values.rays;
+    std::sort(sorted.begin(), sorted.end());
+    const auto quantile = [&](double q) { return sorted.empty() ? 0u : sorted[size_t(q * (sorted.size() - 1))]; };
+    double mean = 0;
+    for (uint32_t r : sorted) mean += r;
+    mean = sorted.empty() ? 0 : mean / sorted.size();
+    summary["adaptive"] = {{"target_error", *bake.target_error}, {"batch_rays", bake.rays},
+                           {"max_rays", bake.max_rays},          {"mean_rays", mean},
+                           {"p10_rays", quantile(0.1)},          {"p50_rays", quantile(0.5)},
+                           {"p90_rays", quantile(0.9)},          {"max_used", quantile(1.0)}};
+    std::fprintf(stderr, "obscura: adaptive: target error %g, rays per element: mean %.1f, p10 %u, median %u, p90 %u, max %u\n",
+                 *bake.target_error, mean, quantile(0.1), quantile(0.5), quantile(0.9), quantile(1.0));
+  }
   if (lightmap)
     summary["atlas"] = {{"width", elements.atlas.width},
                         {"height", elements.atlas.height},
@@ -241,6 +262,14 @@ Command add_bake_command(CLI::App& app) {
   c->add_flag("--ao", o->ao, "Also bake ambient occlusion (step rho, no colour, distance dmax)");
   c->add_option("--invalid-probe-rays", o->invalid_probe_rays,
                 "Atlas: rays per texel that find texels inside geometry (default 16; 0: none, all valid)");
+  CLI::Option* adaptive = c->add_flag(
+      "--adaptive", o->adaptive,
+      "Adaptive: batches of --rays until W's standard error is below --target-error (vertex, atlas; 8.3.1)");
+  CLI::Option* target = c->add_option("--target-error", o->target_error, "Standard error of W to stop at (with --adaptive)");
+  CLI::Option* max_rays = c->add_option("--max-rays", o->max_rays, "Most rays per element with --adaptive (default 1024)");
+  adaptive->needs(target);
+  target->needs(adaptive);
+  max_rays->needs(adaptive);
   c->add_option("--png-depth", o->png_depth, "PNG lightmaps: 8 (sRGB, default) or 16 (linear)");
   c->add_option("--preview", o->preview, "Render the baked result from the scene camera to this PNG");
   c->add_option("--stats-json", o->stats_json, "Write the summary (elements, rays, seconds, Rave, IA, settings)");

@@ -139,6 +139,37 @@ TEST(VertexBake, InsideSphereMatchesClosedForm) {
   }
 }
 
+// Adaptive: every element stops below the target or at the cap, stays on the closed form, and
+// the open floor needs fewer rays than the cap.
+TEST(VertexBake, AdaptiveStopsAtTheTargetAndMatchesClosedForm) {
+  const float h = 0.5f, dmax = 1.25f;
+  const Rgb plane_r(0.8f, 0.4f, 0.2f), rave(0.3f, 0.5f, 0.7f);
+  const Scene scene = floor_under_plane(h, plane_r);
+  BakeSettings settings;
+  settings.rays = 32;
+  settings.target_error = 0.01f;
+  settings.max_rays = 4096;
+  settings.objects = {"floor"};
+  ObscuranceSettings obscurance;
+  obscurance.dmax = dmax;
+  obscurance.average_reflectivity = rave;
+  RenderSettings render;
+  render.sampler = "random";
+  const Baked b = bake(scene, settings, obscurance, render);
+  uint64_t total = 0;
+  for (size_t i = 0; i < b.values.size(); ++i) {
+    const uint32_t rays = b.values.rays[i];
+    total += rays;
+    ASSERT_EQ(rays % 32, 0u);
+    for (int ch = 0; ch < 3; ++ch) {
+      if (rays < settings.max_rays) ASSERT_LT(b.values.std_error[i][ch], 0.01f) << "element " << i;
+      const double exact = testing::plane_obscurance("sqrt", h, dmax, plane_r[ch], rave[ch]);
+      EXPECT_NEAR(b.values.obscurance[i][ch], exact, kSigmas * b.values.std_error[i][ch] + 1e-6) << "element " << i;
+    }
+  }
+  EXPECT_LT(total, uint64_t(settings.max_rays) * b.values.size() / 2);
+}
+
 TEST(Bake, SameResultOnOneAndTwoThreads) {
   const Scene scene = *make_builtin_scene("cornell-box");
   for (const char* target : {"vertex", "patch"}) {
