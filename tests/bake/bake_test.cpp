@@ -3,6 +3,7 @@
 // to an uninterrupted one, patches that follow their triangles, clean handling of bad meshes.
 // Tolerances are standard errors as the estimator reports them, as in the estimator's tests.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <chrono>
@@ -206,7 +207,8 @@ TEST(Bake, ResumeAfterInterruptionEqualsUninterrupted) {
   const Baked whole = bake(scene, settings, obscurance, render);
   ASSERT_GT(whole.values.size(), 100000u);
 
-  const std::string path = (std::filesystem::temp_directory_path() / "obscura_resume_test.ckpt").string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("obscura_resume_test_" + std::to_string(::getpid()) + ".ckpt")).string();
   std::filesystem::remove(path);
   BakeJobOptions job;
   job.checkpoint = path;
