@@ -84,7 +84,6 @@ import itertools
 import json
 import math
 import os
-import platform
 import shutil
 import struct
 import subprocess
@@ -92,6 +91,8 @@ import sys
 import tempfile
 import time
 import zlib
+
+from report import fmt, load_avg, machine, table
 
 BENCH = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(BENCH)
@@ -423,41 +424,6 @@ def binomial_rmse(p_ref, counts_a, counts_b, mask):
 
 
 # ---- Report helpers ------------------------------------------------------------------
-
-def fmt(x, digits=4):
-    if x is None:
-        return "n/a"
-    if isinstance(x, int):
-        return str(x)
-    if x == 0:
-        return "0"
-    if abs(x) >= 100:
-        return f"{x:.0f}"
-    return f"{x:.{digits}g}"
-
-
-def table(head, rows):
-    lines = ["| " + " | ".join(head) + " |", "|" + "|".join("---" for _ in head) + "|"]
-    lines += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
-    return "\n".join(lines)
-
-
-def machine():
-    model = platform.processor() or "unknown"
-    try:
-        with open("/proc/cpuinfo") as f:
-            for line in f:
-                if line.startswith("model name"):
-                    model = line.split(":", 1)[1].strip()
-                    break
-    except OSError:
-        pass
-    return f"{os.cpu_count()} cores (nproc), {model}"
-
-
-def load_avg():
-    return " ".join(f"{x:.2f}" for x in os.getloadavg())
-
 
 def commit():
     def git(*a):

@@ -61,9 +61,10 @@ import itertools
 import json
 import math
 import os
-import platform
 import resource
 import struct
+
+from report import fmt, load_avg, machine, table
 import subprocess
 import sys
 import time
@@ -283,38 +284,6 @@ def inverse_loglog(xs, ys, y, tail=3):
 
 # ---- Report helpers ----------------------------------------------------------------
 
-def fmt(x, digits=4):
-    if x is None:
-        return "n/a"
-    if isinstance(x, int):
-        return str(x)
-    if x == 0:
-        return "0"
-    if abs(x) >= 100:
-        return f"{x:.0f}"
-    return f"{x:.{digits}g}"
-
-
-def table(head, rows):
-    lines = ["| " + " | ".join(head) + " |", "|" + "|".join("---" for _ in head) + "|"]
-    lines += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
-    return "\n".join(lines)
-
-
-def machine():
-    model = platform.processor() or "unknown"
-    try:
-        with open("/proc/cpuinfo") as f:
-            for line in f:
-                if line.startswith("model name"):
-                    model = line.split(":", 1)[1].strip()
-                    break
-    except OSError:
-        pass
-    load = " ".join(f"{x:.2f}" for x in os.getloadavg())
-    return f"{os.cpu_count()} cores (nproc), {model}, load average at start {load}"
-
-
 def commit():
     def git(*a):
         r = subprocess.run(["git", "-C", REPO] + list(a), capture_output=True, text=True)
@@ -367,7 +336,7 @@ def main():
     r = Runner(a)
     exe_mtime = os.path.getmtime(r.exe)
     date = datetime.datetime.now().astimezone().strftime("%Y-%m-%d %H:%M %Z")
-    mach, rev = machine(), commit()
+    mach, rev = f"{machine()}, load average at start {load_avg()}", commit()
     log(f"obscura: {r.exe}; output in {a.out}")
 
     # Rates, to size the converged images.
