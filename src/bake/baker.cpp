@@ -77,14 +77,7 @@ ObscuranceEstimate Baker::estimate_patch(size_t index, uint32_t rays, float* ao)
       sum2[c] += double(v[c]) * v[c];
     }
   }
-  ObscuranceEstimate out;
-  out.rays = out.traced = ao && ao_estimator_ ? 2 * rays : rays;
-  for (int c = 0; c < 3; ++c) {
-    const double mean = sum[c] / rays;
-    out.w[c] = static_cast<float>(mean);
-    out.variance[c] = rays > 1 ? static_cast<float>(std::max(0.0, sum2[c] - rays * mean * mean) / (rays - 1)) : 0.0f;
-  }
-  out.rays = rays;
+  ObscuranceEstimate out = ObscuranceEstimate::from_sums(sum, sum2, rays, ao && ao_estimator_ ? 2 * rays : rays);
   if (ao) *ao = ao_estimator_ ? static_cast<float>(ao_sum / rays) : out.w.r;
   return out;
 }

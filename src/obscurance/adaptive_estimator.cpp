@@ -35,15 +35,7 @@ ObscuranceEstimate AdaptiveObscuranceEstimator::estimate(Vec3 p, Vec3 ng, Vec3 n
     }
     if (below) break;
   }
-  ObscuranceEstimate out;
-  out.rays = static_cast<uint32_t>(n);
-  out.traced = traced;
-  for (int c = 0; c < 3; ++c) {
-    const double mean = sum[c] / n;
-    out.w[c] = static_cast<float>(mean);
-    out.variance[c] = n > 1 ? static_cast<float>(std::max(0.0, sum2[c] - n * mean * mean) / (n - 1)) : 0.0f;
-  }
-  return out;
+  return ObscuranceEstimate::from_sums(sum, sum2, static_cast<uint32_t>(n), traced);
 }
 
 }  // namespace obscura

@@ -11,6 +11,20 @@
 
 namespace obscura {
 
+ObscuranceEstimate ObscuranceEstimate::from_sums(const double sum[3], const double sum2[3], uint32_t rays,
+                                                 uint32_t traced) {
+  ObscuranceEstimate e;
+  e.rays = rays;
+  e.traced = traced;
+  if (rays == 0) return e;
+  for (int c = 0; c < 3; ++c) {
+    const double mean = sum[c] / rays;
+    e.w[c] = static_cast<float>(mean);
+    e.variance[c] = rays > 1 ? static_cast<float>(std::max(0.0, sum2[c] - rays * mean * mean) / (rays - 1)) : 0.0f;
+  }
+  return e;
+}
+
 Rgb ObscuranceEstimate::standard_error() const {
   if (rays == 0) return Rgb(0.0f);
   return {std::sqrt(variance.r / rays), std::sqrt(variance.g / rays), std::sqrt(variance.b / rays)};
@@ -172,15 +186,7 @@ ObscuranceEstimate ObscuranceEstimator::estimate(Vec3 p, Vec3 ng, Vec3 ns, uint6
       }
     }
   }
-  ObscuranceEstimate e;
-  e.rays = n;
-  e.traced = traced;
-  for (int c = 0; c < 3; ++c) {
-    const double mean = sum[c] / n;
-    e.w[c] = static_cast<float>(mean);
-    e.variance[c] = n > 1 ? static_cast<float>(std::max(0.0, sum2[c] - n * mean * mean) / (n - 1)) : 0.0f;
-  }
-  return e;
+  return ObscuranceEstimate::from_sums(sum, sum2, n, traced);
 }
 
 }  // namespace obscura

@@ -22,6 +22,8 @@ struct ObscuranceEstimate {
   uint32_t rays = 0;    // samples averaged
   uint32_t traced = 0;  // rays actually traced (directions below the surface are not)
   Rgb standard_error() const;
+  // Mean and sample variance of `rays` values from their per-channel sums and sums of squares.
+  static ObscuranceEstimate from_sums(const double sum[3], const double sum2[3], uint32_t rays, uint32_t traced);
 };
 
 class ObscuranceEstimator {
