@@ -23,7 +23,7 @@ uint64_t hash_bytes(uint64_t h, const void* data, size_t size) {
     h = hash_combine(h, word);
   }
   uint64_t tail = 0;
-  std::memcpy(&tail, p + i, size - i);
+  if (size > i) std::memcpy(&tail, p + i, size - i);  // never with a null `data` (empty vectors)
   return hash_combine(h, tail ^ (uint64_t(size - i) << 56));
 }
 
