@@ -57,18 +57,17 @@ are what count. ``--quick`` is a ~1-minute smoke run (64x48, few spp).
 import argparse
 import array
 import datetime
-import itertools
 import json
 import math
 import os
 import resource
-import struct
 
+import report
+from exr import read_exr
 from report import fmt, load_avg, machine, table
 import subprocess
 import sys
 import time
-import zlib
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SCENE = "builtin:cornell-box"
@@ -83,56 +82,8 @@ def log(msg):
 
 def read_exr_layer(path, layer="final"):
     """Returns (width, height, [R, G, B]) of one layer as float arrays."""
-    with open(path, "rb") as f:
-        d = f.read()
-    if d[:4] != b"\x76\x2f\x31\x01":
-        raise ValueError(f"{path}: not an EXR file")
-    p, attrs = 8, {}
-    while d[p] != 0:
-        e = d.index(b"\0", p)
-        name = d[p:e].decode()
-        e2 = d.index(b"\0", e + 1)
-        (n,) = struct.unpack_from("<i", d, e2 + 1)
-        attrs[name] = d[e2 + 5:e2 + 5 + n]
-        p = e2 + 5 + n
-    p += 1
-    chl, q, chans = attrs["channels"], 0, []
-    while chl[q] != 0:
-        e = chl.index(b"\0", q)
-        chans.append((chl[q:e].decode(), struct.unpack_from("<i", chl, e + 1)[0]))
-        q = e + 17
-    comp = attrs["compression"][0]
-    if comp not in (0, 2, 3):
-        raise ValueError(f"{path}: EXR compression {comp} not supported here")
-    x0, y0, x1, y1 = struct.unpack("<4i", attrs["dataWindow"])
-    w, h = x1 - x0 + 1, y1 - y0 + 1
-    lines = {0: 1, 2: 1, 3: 16}[comp]
-    size = {0: 4, 1: 2, 2: 4}
-    code = {0: "I", 1: "e", 2: "f"}
-    offsets = struct.unpack_from(f"<{(h + lines - 1) // lines}Q", d, p)
-    want = {f"{layer}.{c}": i for i, c in enumerate("RGB")}
-    out = [array.array("f", bytes(4 * w * h)) for _ in range(3)]
-    for off in offsets:
-        y, n = struct.unpack_from("<ii", d, off)
-        raw = d[off + 8:off + 8 + n]
-        nl = min(lines, y1 - y + 1)
-        if n < nl * w * sum(size[t] for _, t in chans):
-            t = zlib.decompress(raw)
-            # Undo the predictor: t[i] += t[i-1] - 128, with t[0] as stored.
-            t = bytes((v + 128) & 255 for v in itertools.accumulate(b - 128 for b in t))
-            half = (len(t) + 1) // 2
-            b = bytearray(len(t))
-            b[0::2], b[1::2] = t[:half], t[half:]
-            raw = bytes(b)
-        q = 0
-        for line in range(nl):
-            row = (y - y0 + line) * w
-            for name, pt in chans:
-                if name in want:
-                    out[want[name]][row:row + w] = array.array(
-                        "f", struct.unpack_from(f"<{w}{code[pt]}", raw, q))
-                q += w * size[pt]
-    return w, h, out
+    w, h, channels = read_exr(path)
+    return w, h, [channels.get(f"{layer}.{c}", array.array("f", bytes(4 * w * h))) for c in "RGB"]
 
 
 class Image:
@@ -285,12 +236,7 @@ def inverse_loglog(xs, ys, y, tail=3):
 # ---- Report helpers ----------------------------------------------------------------
 
 def commit():
-    def git(*a):
-        r = subprocess.run(["git", "-C", REPO] + list(a), capture_output=True, text=True)
-        return r.stdout.strip() if r.returncode == 0 else ""
-    head = git("rev-parse", "--short", "HEAD") or "unknown"
-    dirty = git("status", "--porcelain", "--untracked-files=no")
-    return head + (" (working tree has uncommitted changes)" if dirty else "")
+    return report.commit(REPO)
 
 
 def powers(hi):

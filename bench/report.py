@@ -2,6 +2,7 @@
 
 import os
 import platform
+import subprocess
 
 
 def fmt(x, digits=4):
@@ -39,3 +40,13 @@ def machine():
     except OSError:
         pass
     return f"{os.cpu_count()} cores (nproc), {model}"
+
+
+def commit(repo):
+    """HEAD's short hash, marked when the working tree has uncommitted changes."""
+    def git(*a):
+        r = subprocess.run(["git", "-C", repo] + list(a), capture_output=True, text=True)
+        return r.stdout.strip() if r.returncode == 0 else ""
+    head = git("rev-parse", "--short", "HEAD") or "unknown"
+    dirty = git("status", "--porcelain", "--untracked-files=no")
+    return head + (" (working tree has uncommitted changes)" if dirty else "")
