@@ -96,6 +96,24 @@ RayScene::RayScene(const EmbreeDevice& device, const Scene& scene) : scene_(scen
 
 RayScene::~RayScene() { rtcReleaseScene(handle_); }
 
+void RayScene::intersect(RayStream& stream) const {
+  if (stream.rays_.empty()) return;
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  // Rays leaving nearby points in a hemisphere: coherent enough for Embree's stream sorting.
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  rtcIntersect1M(handle_, &context, stream.rays_.data(), static_cast<unsigned>(stream.rays_.size()), sizeof(RTCRayHit));
+}
+
+void RayScene::occluded(RayStream& stream) const {
+  if (stream.rays_.empty()) return;
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  rtcOccluded1M(handle_, &context, &stream.rays_.data()->ray, static_cast<unsigned>(stream.rays_.size()),
+                sizeof(RTCRayHit));
+}
+
 SurfacePoint RayScene::surface(const Ray& ray, const Hit& hit) const {
   const SceneObject& object = scene_.objects[hit.object];
   const TriangleMesh& mesh = object.mesh;

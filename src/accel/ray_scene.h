@@ -10,6 +10,7 @@
 
 #include "accel/embree_device.h"
 #include "accel/ray.h"
+#include "accel/ray_stream.h"
 #include "scene/scene.h"
 
 namespace obscura {
@@ -36,6 +37,10 @@ class RayScene {
   bool intersect(const Ray& ray, Hit* hit) const;
   // True if anything lies in (0, ray.tmax]. Thread-safe.
   bool occluded(const Ray& ray) const;
+  // The same two queries for every ray of `stream`, read back with stream.hit() / occluded().
+  // Identical answers to the single-ray calls, in one Embree call. Thread-safe (distinct streams).
+  void intersect(RayStream& stream) const;
+  void occluded(RayStream& stream) const;
 
   SurfacePoint surface(const Ray& ray, const Hit& hit) const;
   const Scene& scene() const { return scene_; }

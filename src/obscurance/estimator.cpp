@@ -42,8 +42,11 @@ ObscuranceEstimator::ObscuranceEstimator(const RayScene& scene, const Falloff& f
       nondiffuse_(nondiffuse) {
   const auto& objects = scene.scene().objects;
   special_.resize(objects.size());
+  reflectivity_.resize(objects.size());
   for (size_t i = 0; i < objects.size(); ++i) {
-    special_[i] = !scene.material(objects[i].material).is_purely_diffuse();
+    const Material& m = scene.material(objects[i].material);
+    reflectivity_[i] = {m.color * m.diffuse, m.color_texture != nullptr};
+    special_[i] = !m.is_purely_diffuse();
     any_special_ = any_special_ || special_[i];
   }
 }
@@ -107,9 +110,9 @@ Rgb ObscuranceEstimator::follow(Ray ray, Hit hit, uint64_t element, uint32_t ind
 }
 
 Rgb ObscuranceEstimator::reflectivity_at(const Ray& ray, const Hit& hit) const {
-  const Material& m = scene_.material(scene_.scene().objects[hit.object].material);
-  if (!m.color_texture) return m.color * m.diffuse;  // no need for the hit's uv
-  return m.diffuse_reflectivity(scene_.surface(ray, hit).uv);
+  const ObjectReflectivity& o = reflectivity_[hit.object];
+  if (!o.textured) return o.constant;  // no need for the hit's uv
+  return scene_.material(scene_.scene().objects[hit.object].material).diffuse_reflectivity(scene_.surface(ray, hit).uv);
 }
 
 Rgb ObscuranceEstimator::ray_value(Vec3 p, Vec3 ng, Vec3 dir) const {
@@ -121,6 +124,36 @@ Rgb ObscuranceEstimator::ray_value(Vec3 p, Vec3 ng, Vec3 dir) const {
   const float rho = falloff_(hit.t, dmax_);
   return color_bleeding_ ? reflectivity_at(ray, hit) * rho : Rgb(rho);
 }
+
+ObscuranceEstimator::Outcome ObscuranceEstimator::classify(const Ray& ray, bool found, const Hit& hit,
+                                                           uint64_t element, uint32_t index, uint32_t dimension,
+                                                           uint32_t& traced, float& distance, Rgb& reflectivity) const {
+  if (!found) return kOpen;
+  if (any_special_ && special_[hit.object]) {
+    reflectivity = follow(ray, hit, element, index, dimension, traced);
+    return kFollowed;
+  }
+  distance = hit.t;
+  if (color_bleeding_) reflectivity = reflectivity_at(ray, hit);
+  return kHit;
+}
+
+namespace {
+
+// Cosine-distributed directions of a sample set around `frame`: a loop of plain arithmetic the
+// compiler vectorises (the same code for estimate and estimate_many, so both give the same bits).
+void hemisphere_directions(const Frame& frame, const Vec2* u, uint32_t n, Vec3* dirs) {
+  for (uint32_t k = 0; k < n; ++k) dirs[k] = frame.to_world(cosine_hemisphere(u[k]));
+}
+
+void accumulate(const Rgb& value, double sum[3], double sum2[3]) {
+  for (int c = 0; c < 3; ++c) {
+    sum[c] += value[c];
+    sum2[c] += double(value[c]) * value[c];
+  }
+}
+
+}  // namespace
 
 ObscuranceEstimate ObscuranceEstimator::estimate(Vec3 p, Vec3 ng, Vec3 ns, uint64_t element,
                                                  uint32_t dimension) const {
@@ -134,7 +167,7 @@ ObscuranceEstimate ObscuranceEstimator::estimate(Vec3 p, Vec3 ng, Vec3 ns, uint6
   sampler_.get_2d_unordered_set(element, dimension, u);  // W is a sum: the order of rays is free
   // Plain sums: values lie in [0, 1], so sum and sum of squares in double lose nothing.
   // (Tried for the rays of one point: Embree's 8-wide packets, 25% slower; rtcIntersect1M
-  // streams, 45% slower. Single rays it is.)
+  // streams, 45% slower. Single rays it is; many points at once: estimate_many.)
   double sum[3] = {0, 0, 0}, sum2[3] = {0, 0, 0};
   const Vec3 origin = offset_origin(p, ng);  // every traced direction is on the side of ng
   // Any-hit queries for step rho only where every occluder is opaque and diffuse.
@@ -142,51 +175,106 @@ ObscuranceEstimate ObscuranceEstimator::estimate(Vec3 p, Vec3 ng, Vec3 ns, uint6
   uint32_t traced = 0;
   constexpr uint32_t kBatch = 16;
   NoInit<Vec3> dirs[kBatch];
+  static_assert(sizeof(NoInit<Vec3>) == sizeof(Vec3));
   NoInit<Rgb> reflectivity[kBatch];
   float distance[kBatch], rho[kBatch];
-  // What a ray contributes: open (nothing within dmax), a hit (rho, times R(Q) with colour
-  // bleeding), blocked (below the surface, or any hit for step rho): 0, or followed (a
-  // non-diffuse hit, whose value `follow` computed into reflectivity[k]).
-  enum Outcome : uint8_t { kBlocked, kOpen, kHit, kFollowed };
   Outcome outcome[kBatch];
   for (uint32_t first = 0; first < n; first += kBatch) {
     const uint32_t count = std::min(kBatch, n - first);
-    // Directions first, in a loop of plain arithmetic the compiler vectorises; then the rays;
-    // then rho for the whole batch; then the sums.
-    for (uint32_t k = 0; k < count; ++k) dirs[k].value = frame.to_world(cosine_hemisphere(u[first + k]));
+    // Directions first; then the rays; then rho for the whole batch; then the sums.
+    hemisphere_directions(frame, u + first, count, &dirs[0].value);
     for (uint32_t k = 0; k < count; ++k) {
       distance[k] = dmax_;
       outcome[k] = kBlocked;
       if (!(dot(dirs[k].value, ng) > 0)) continue;  // below the geometric surface: blocked by itself
       const Ray ray{origin, dirs[k].value, dmax_};
       ++traced;
-      Hit hit;
       if (step) {
         outcome[k] = scene_.occluded(ray) ? kBlocked : kOpen;
-      } else if (!scene_.intersect(ray, &hit)) {
-        outcome[k] = kOpen;
-      } else if (any_special_ && special_[hit.object]) {
-        outcome[k] = kFollowed;
-        reflectivity[k].value = follow(ray, hit, element, first + k, dimension, traced);
-      } else {
-        outcome[k] = kHit;
-        distance[k] = hit.t;
-        if (color_bleeding_) reflectivity[k].value = reflectivity_at(ray, hit);
+        continue;
       }
+      Hit hit;
+      const bool found = scene_.intersect(ray, &hit);
+      outcome[k] = classify(ray, found, hit, element, first + k, dimension, traced, distance[k], reflectivity[k].value);
     }
     if (!step) falloff_.evaluate(distance, count, dmax_, rho);
-    for (uint32_t k = 0; k < count; ++k) {
-      Rgb value(0.0f);
-      if (outcome[k] == kOpen) value = open_value_;
-      else if (outcome[k] == kHit) value = color_bleeding_ ? reflectivity[k].value * rho[k] : Rgb(rho[k]);
-      else if (outcome[k] == kFollowed) value = reflectivity[k].value;
-      for (int c = 0; c < 3; ++c) {
-        sum[c] += value[c];
-        sum2[c] += double(value[c]) * value[c];
-      }
-    }
+    for (uint32_t k = 0; k < count; ++k)
+      accumulate(value(outcome[k], step ? 0.0f : rho[k], reflectivity[k].value), sum, sum2);
   }
   return ObscuranceEstimate::from_sums(sum, sum2, n, traced);
+}
+
+void ObscuranceEstimator::estimate_many(const ObscuranceQuery* queries, size_t count, uint32_t dimension,
+                                        ObscuranceEstimate* out, ObscuranceScratch& s) const {
+  const uint32_t n = sampler_.count();
+  const bool step = falloff_.is_step() && !any_special_;
+  // Rays per Embree call: enough to amortise the call and fill its stream packets, few enough
+  // that the scratch stays in the L2 cache.
+  constexpr size_t kStreamRays = 1024;
+  s.u.resize(n);
+  s.directions.resize(n);
+  for (size_t q0 = 0; q0 < count;) {
+    // Generate the rays of as many points as fit (at least one), in sample order per point.
+    s.stream.clear();
+    s.sample.clear();
+    s.first_ray.clear();
+    s.traced.clear();
+    size_t q1 = q0;
+    for (; q1 < count && (q1 == q0 || s.stream.size() + n <= kStreamRays); ++q1) {
+      const ObscuranceQuery& q = queries[q1];
+      const Frame frame(q.ns);
+      sampler_.get_2d_unordered_set(q.element, dimension, s.u.data());
+      hemisphere_directions(frame, s.u.data(), n, s.directions.data());
+      const Vec3 origin = offset_origin(q.p, q.ng);
+      s.first_ray.push_back(static_cast<uint32_t>(s.stream.size()));
+      for (uint32_t k = 0; k < n; ++k) {
+        if (!(dot(s.directions[k], q.ng) > 0)) continue;  // blocked by the surface itself: adds 0
+        s.stream.push(Ray{origin, s.directions[k], dmax_});
+        s.sample.push_back(k);
+      }
+      s.traced.push_back(static_cast<uint32_t>(s.stream.size()) - s.first_ray.back());
+    }
+    s.first_ray.push_back(static_cast<uint32_t>(s.stream.size()));
+    const size_t rays = s.stream.size();
+    s.outcome.resize(rays);
+    s.distance.resize(rays);
+    s.rho.resize(rays);
+    s.reflectivity.resize(rays);
+    if (step) {
+      scene_.occluded(s.stream);
+      for (size_t j = 0; j < rays; ++j) s.outcome[j] = s.stream.occluded(j) ? kBlocked : kOpen;
+    } else {
+      scene_.intersect(s.stream);
+      if (!any_special_) {
+        // Every hit is diffuse: the outcome is Embree's answer, without a call per ray.
+        for (size_t j = 0; j < rays; ++j) {
+          Hit hit;
+          const bool found = s.stream.hit(j, &hit);
+          s.outcome[j] = found ? kHit : kOpen;
+          s.distance[j] = found ? hit.t : dmax_;
+          if (found && color_bleeding_) s.reflectivity[j] = reflectivity_at(s.stream.ray(j, dmax_), hit);
+        }
+      } else {
+        for (size_t g = 0; g < q1 - q0; ++g) {
+        for (uint32_t j = s.first_ray[g]; j < s.first_ray[g + 1]; ++j) {
+            Hit hit;
+            const bool found = s.stream.hit(j, &hit);
+            s.distance[j] = dmax_;
+            s.outcome[j] = classify(s.stream.ray(j, dmax_), found, hit, queries[q0 + g].element, s.sample[j], dimension,
+                                    s.traced[g], s.distance[j], s.reflectivity[j]);
+          }
+        }
+      }
+      falloff_.evaluate(s.distance.data(), static_cast<uint32_t>(rays), dmax_, s.rho.data());
+    }
+    for (size_t g = 0; g < q1 - q0; ++g) {
+      double sum[3] = {0, 0, 0}, sum2[3] = {0, 0, 0};
+      for (uint32_t j = s.first_ray[g]; j < s.first_ray[g + 1]; ++j)
+        accumulate(value(static_cast<Outcome>(s.outcome[j]), s.rho[j], s.reflectivity[j]), sum, sum2);
+      out[q0 + g] = ObscuranceEstimate::from_sums(sum, sum2, n, s.traced[g]);
+    }
+    q0 = q1;
+  }
 }
 
 }  // namespace obscura

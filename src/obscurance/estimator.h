@@ -26,6 +26,25 @@ struct ObscuranceEstimate {
   static ObscuranceEstimate from_sums(const double sum[3], const double sum2[3], uint32_t rays, uint32_t traced);
 };
 
+// One point for ObscuranceEstimator::estimate_many: estimate(p, ng, ns, element, dimension).
+struct ObscuranceQuery {
+  Vec3 p, ng, ns;
+  uint64_t element = 0;
+};
+
+// What estimate_many reuses from call to call (one per thread), so batches allocate nothing once
+// warm. Its contents are the estimator's business.
+struct ObscuranceScratch {
+  RayStream stream;
+  std::vector<Vec2> u;
+  std::vector<Vec3> directions;
+  std::vector<uint32_t> sample;  // per ray: its index in its point's sample set
+  std::vector<float> distance, rho;
+  std::vector<Rgb> reflectivity;
+  std::vector<uint8_t> outcome;
+  std::vector<uint32_t> first_ray, traced;  // per point of the current stream
+};
+
 class ObscuranceEstimator {
  public:
   // `sampler.count()` is the number of rays per estimate. `open_value` is what a ray that meets
@@ -36,6 +55,12 @@ class ObscuranceEstimator {
   // W at point `p` with geometric normal `ng` and shading normal `ns` (both on the side the
   // obscurance hemisphere faces). `element` seeds the sampler (pixel sample, texel, vertex).
   ObscuranceEstimate estimate(Vec3 p, Vec3 ng, Vec3 ns, uint64_t element, uint32_t dimension) const;
+
+  // estimate() of `count` points, out[i] bit for bit equal to estimate(queries[i]..., dimension),
+  // with the rays of many points traced as one Embree stream (about 20 % faster per ray for the
+  // 5-ray estimates of a render; bench/ray_probe.cpp).
+  void estimate_many(const ObscuranceQuery* queries, size_t count, uint32_t dimension, ObscuranceEstimate* out,
+                     ObscuranceScratch& scratch) const;
 
   // What one ray leaving `p` in direction `dir` contributes to the mean estimate() takes: the
   // open value, rho(d) (times R(Q) with colour bleeding), or 0 when `dir` is below `ng` or, for
@@ -54,6 +79,19 @@ class ObscuranceEstimator {
   // hit, mirrors and glass followed per the policy. Adds the rays it traces to `traced`.
   Rgb follow(Ray ray, Hit hit, uint64_t element, uint32_t index, uint32_t dimension, uint32_t& traced) const;
   float rho(float d) const;
+  // How a ray ended, and what it needs for its value: see estimate().
+  enum Outcome : uint8_t { kBlocked, kOpen, kHit, kFollowed };
+  // The outcome of a traced (non-step) ray given Embree's answer; fills `distance` for kHit and
+  // `reflectivity` for kHit with colour bleeding and for kFollowed (the followed value).
+  Outcome classify(const Ray& ray, bool found, const Hit& hit, uint64_t element, uint32_t index, uint32_t dimension,
+                   uint32_t& traced, float& distance, Rgb& reflectivity) const;
+  // A ray's contribution to the mean from its outcome.
+  Rgb value(Outcome outcome, float rho, const Rgb& reflectivity) const {
+    if (outcome == kOpen) return open_value_;
+    if (outcome == kHit) return color_bleeding_ ? reflectivity * rho : Rgb(rho);
+    if (outcome == kFollowed) return reflectivity;
+    return Rgb(0.0f);
+  }
 
   const RayScene& scene_;
   const Falloff& falloff_;
@@ -63,6 +101,11 @@ class ObscuranceEstimator {
   Rgb open_value_;
   NonDiffuseSettings nondiffuse_;
   std::vector<uint8_t> special_;  // per object: its material is not purely diffuse
+  struct ObjectReflectivity {
+    Rgb constant;   // R of an untextured diffuse material
+    bool textured;  // else: look R up at the hit's uv
+  };
+  std::vector<ObjectReflectivity> reflectivity_;  // per object
   bool any_special_ = false;
 };
 

@@ -1,0 +1,148 @@
+// estimate_many (the rays of many points traced as Embree streams) against estimate (one point,
+// single rays): the same estimates bit for bit, for every sampler, falloff, colour bleeding,
+// non-diffuse materials (mirrors, glass, mixed), and ray counts below, at and above what one
+// stream holds. Bakes and renders switch between the two paths, so any difference would make
+// results depend on how the work was grouped.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "accel/embree_device.h"
+#include "accel/ray_scene.h"
+#include "obscurance/estimator.h"
+#include "sampling/hash.h"
+#include "sampling/sampler.h"
+#include "sampling/warp.h"
+#include "scene/scene_loader.h"
+
+namespace obscura {
+namespace {
+
+bool same_bits(const Rgb& a, const Rgb& b) { return std::memcmp(&a, &b, sizeof(Rgb)) == 0; }
+
+// Surface points of `rs`, found by rays from the middle of its bounds in well-spread directions,
+// with their normals turned towards the ray (the side the obscurance hemisphere faces).
+std::vector<ObscuranceQuery> surface_points(const RayScene& rs, size_t count) {
+  std::vector<ObscuranceQuery> points;
+  const Vec3 centre = rs.bounds().center();
+  for (size_t i = 0; points.size() < count && i < 4 * count; ++i) {
+    const Vec2 u{hash_to_float(hash_combine(i, 1)), hash_to_float(hash_combine(i, 2))};
+    const Ray ray{centre, uniform_sphere(u)};
+    Hit hit;
+    if (!rs.intersect(ray, &hit)) continue;
+    const SurfacePoint sp = rs.surface(ray, hit);
+    points.push_back({sp.position, sp.geometric_normal, sp.shading_normal, 1000 + i});
+  }
+  return points;
+}
+
+struct Case {
+  std::string scene, sampler, rho;
+  bool color_bleeding;
+  uint32_t rays;
+};
+
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << c.scene << " " << c.sampler << " " << c.rho << (c.color_bleeding ? " colour bleeding " : " ") << c.rays << " rays";
+}
+
+class EstimateMany : public ::testing::TestWithParam<Case> {};
+
+TEST_P(EstimateMany, EqualsEstimateBitForBit) {
+  const Case c = GetParam();
+  const Scene scene = load_scene(c.scene);
+  EmbreeDevice device(1);
+  const RayScene rs(device, scene);
+  const auto falloff = make_falloff(c.rho);
+  const auto sampler = make_sampler(c.sampler, c.rays, 3);
+  const float dmax = 0.4f * length(rs.bounds().diagonal());
+  const ObscuranceEstimator est(rs, *falloff, *sampler, dmax, c.color_bleeding, Rgb(0.4f, 0.5f, 0.6f));
+  const std::vector<ObscuranceQuery> points = surface_points(rs, c.rays > 1000 ? 8 : 300);
+  ASSERT_GT(points.size(), 4u);
+  std::vector<ObscuranceEstimate> many(points.size());
+  ObscuranceScratch scratch;
+  est.estimate_many(points.data(), points.size(), Dim::Obscurance, many.data(), scratch);
+  size_t differing = 0;
+  double w_sum = 0;
+  for (size_t i = 0; i < points.size(); ++i) {
+    const ObscuranceQuery& q = points[i];
+    const ObscuranceEstimate one = est.estimate(q.p, q.ng, q.ns, q.element, Dim::Obscurance);
+    const bool same = same_bits(one.w, many[i].w) && same_bits(one.variance, many[i].variance) &&
+                      one.rays == many[i].rays && one.traced == many[i].traced;
+    if (!same && ++differing <= 3)
+      ADD_FAILURE() << "point " << i << ": estimate " << one.w.r << " " << one.w.g << " " << one.w.b << " ("
+                    << one.traced << " rays), estimate_many " << many[i].w.r << " " << many[i].w.g << " "
+                    << many[i].w.b << " (" << many[i].traced << " rays)";
+    w_sum += one.w.r;
+  }
+  EXPECT_EQ(differing, 0u);
+  // The comparison must be able to fail: the points see something, and not everything.
+  EXPECT_GT(w_sum, 0.0);
+  EXPECT_LT(w_sum, double(points.size()));
+  // A warm scratch gives the same again (nothing carried over between calls).
+  std::vector<ObscuranceEstimate> again(points.size());
+  est.estimate_many(points.data(), points.size(), Dim::Obscurance, again.data(), scratch);
+  for (size_t i = 0; i < points.size(); ++i) EXPECT_TRUE(same_bits(again[i].w, many[i].w)) << "point " << i;
+}
+
+std::vector<Case> cases() {
+  std::vector<Case> out;
+  for (const std::string& s : sampler_names()) out.push_back({"builtin:cornell-box", s, "sqrt", true, 5});
+  for (const char* rho : {"sqrt", "step", "exp", "linear"})
+    for (bool cb : {false, true}) out.push_back({"builtin:cornell-box", "halton", rho, cb, 16});
+  // 300 rays: three points per stream; 2000: one point over the stream's capacity.
+  out.push_back({"builtin:cornell-box", "sobol", "sqrt", true, 300});
+  out.push_back({"builtin:cornell-box", "random", "step", false, 2000});
+  // Mirrors, glass, wax and mixed lobes: rays followed past non-diffuse hits.
+  for (const char* scene : {"builtin:kitchen-vase-mirror", "builtin:kitchen-vase-glass", "builtin:kitchen-vase-mixed"})
+    for (const char* rho : {"sqrt", "step"}) out.push_back({scene, "halton", rho, true, 8});
+  return out;
+}
+
+std::string case_name(const ::testing::TestParamInfo<Case>& info) {
+  std::string scene = info.param.scene.substr(info.param.scene.find(':') + 1);
+  for (char& ch : scene)
+    if (ch == '-') ch = '_';
+  return scene + "_" + info.param.sampler + "_" + info.param.rho + (info.param.color_bleeding ? "_cb_" : "_nocb_") +
+         std::to_string(info.param.rays);
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, EstimateMany, ::testing::ValuesIn(cases()), case_name);
+
+TEST(RayStream, AnswersAsSingleRays) {
+  const Scene scene = load_scene("builtin:cornell-box");
+  EmbreeDevice device(1);
+  const RayScene rs(device, scene);
+  const Vec3 centre = rs.bounds().center();
+  RayStream closest, any;
+  std::vector<Ray> rays;
+  for (uint64_t i = 0; i < 500; ++i) {
+    const Vec2 u{hash_to_float(hash_combine(i, 5)), hash_to_float(hash_combine(i, 6))};
+    // Lengths from 0 to past the walls, so both answers occur.
+    rays.push_back(Ray{centre, uniform_sphere(u), 0.5f * hash_to_float(hash_combine(i, 7))});
+    closest.push(rays.back());
+    any.push(rays.back());
+  }
+  rs.intersect(closest);
+  rs.occluded(any);
+  size_t hits = 0;
+  for (size_t i = 0; i < rays.size(); ++i) {
+    Hit one, stream;
+    const bool found = rs.intersect(rays[i], &one);
+    ASSERT_EQ(closest.hit(i, &stream), found) << "ray " << i;
+    ASSERT_EQ(any.occluded(i), rs.occluded(rays[i])) << "ray " << i;
+    if (!found) continue;
+    ++hits;
+    EXPECT_EQ(stream.object, one.object);
+    EXPECT_EQ(stream.triangle, one.triangle);
+    EXPECT_NEAR(stream.t, one.t, 1e-5f * one.t);
+  }
+  EXPECT_GT(hits, 50u);
+  EXPECT_LT(hits, rays.size() - 50);
+}
+
+}  // namespace
+}  // namespace obscura
