@@ -1,6 +1,8 @@
 #include "bake/baker.h"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "core/frame.h"
 #include "render/render_job.h"
@@ -105,44 +107,69 @@ uint64_t Baker::bake_range(size_t first, size_t last, BakeValues& values, const 
                            bool* stopped) const {
   uint64_t rays = 0;
   *stopped = false;
-  for (size_t i = first; i < last; ++i) {
+  // Vertices and texels with a fixed ray count are estimated a group at a time, their rays traced
+  // as one Embree stream (estimate_many: the same values, bit for bit, as one at a time).
+  const bool grouped = elements_.target != BakeTarget::Patch && !adaptive_;
+  const bool grouped_ao = grouped && bake_.ao && !ao_from_w_ && !ao_adaptive_;
+  constexpr size_t kGroup = 64;
+  ObscuranceScratch scratch;
+  std::vector<ObscuranceQuery> queries;
+  std::vector<ObscuranceEstimate> w_group(kGroup), ao_group(kGroup);
+  std::vector<size_t> slot(kGroup);  // element i0 + k -> its query in the group
+  for (size_t i0 = first; i0 < last; i0 += kGroup) {
     if (cancel && cancel->load(std::memory_order_relaxed)) {
       *stopped = true;
       return rays;
     }
-    const BakeElement& e = elements_.elements[i];
-    if (!e.usable) {
-      values.obscurance[i] = Rgb(0.0f);
-      values.valid[i] = 0;
-      continue;
-    }
-    float* ao = bake_.ao ? &values.ao[i] : nullptr;
-    const ObscuranceEstimate w = elements_.target == BakeTarget::Patch
-                                     ? estimate_patch(i, patch_rays_[i], ao)
-                                 : adaptive_ ? adaptive_->estimate(e.origin, e.geometric_normal, e.normal, i, Dim::Obscurance,
-                                                                   *bake_.target_error, bake_.max_rays)
-                                             : estimator_->estimate(e.origin, e.geometric_normal, e.normal, i, Dim::Obscurance);
-    values.obscurance[i] = w.w;
-    values.std_error[i] = w.standard_error();
-    values.rays[i] = w.traced;
-    if (bake_.ao && elements_.target != BakeTarget::Patch) {
-      if (ao_from_w_) {
-        values.ao[i] = w.w.r;
-      } else {
-        const ObscuranceEstimate a =
-            ao_adaptive_ ? ao_adaptive_->estimate(e.origin, e.geometric_normal, e.normal, i, Dim::Obscurance,
-                                                  *bake_.target_error, bake_.max_rays)
-                         : ao_estimator_->estimate(e.origin, e.geometric_normal, e.normal, i, Dim::Obscurance);
-        values.ao[i] = a.w.r;
-        values.rays[i] += a.traced;
+    const size_t i1 = std::min(last, i0 + kGroup);
+    if (grouped) {
+      queries.clear();
+      for (size_t i = i0; i < i1; ++i) {
+        const BakeElement& e = elements_.elements[i];
+        if (!e.usable) continue;
+        slot[i - i0] = queries.size();
+        queries.push_back({e.origin, e.geometric_normal, e.normal, i});
       }
+      estimator_->estimate_many(queries.data(), queries.size(), Dim::Obscurance, w_group.data(), scratch);
+      if (grouped_ao) ao_estimator_->estimate_many(queries.data(), queries.size(), Dim::Obscurance, ao_group.data(), scratch);
     }
-    if (elements_.target == BakeTarget::Atlas) {
-      uint32_t probe = 0;
-      values.valid[i] = starts_inside(e, i, &probe) ? 0 : 1;
-      values.rays[i] += probe;
+    for (size_t i = i0; i < i1; ++i) {
+      const BakeElement& e = elements_.elements[i];
+      if (!e.usable) {
+        values.obscurance[i] = Rgb(0.0f);
+        values.valid[i] = 0;
+        continue;
+      }
+      float* ao = bake_.ao ? &values.ao[i] : nullptr;
+      const ObscuranceEstimate w =
+          grouped ? w_group[slot[i - i0]]
+          : elements_.target == BakeTarget::Patch
+              ? estimate_patch(i, patch_rays_[i], ao)
+              : adaptive_->estimate(e.origin, e.geometric_normal, e.normal, i, Dim::Obscurance, *bake_.target_error,
+                                    bake_.max_rays);
+      values.obscurance[i] = w.w;
+      values.std_error[i] = w.standard_error();
+      values.rays[i] = w.traced;
+      if (bake_.ao && elements_.target != BakeTarget::Patch) {
+        if (ao_from_w_) {
+          values.ao[i] = w.w.r;
+        } else {
+          const ObscuranceEstimate a =
+              grouped_ao    ? ao_group[slot[i - i0]]
+              : ao_adaptive_ ? ao_adaptive_->estimate(e.origin, e.geometric_normal, e.normal, i, Dim::Obscurance,
+                                                      *bake_.target_error, bake_.max_rays)
+                             : ao_estimator_->estimate(e.origin, e.geometric_normal, e.normal, i, Dim::Obscurance);
+          values.ao[i] = a.w.r;
+          values.rays[i] += a.traced;
+        }
+      }
+      if (elements_.target == BakeTarget::Atlas) {
+        uint32_t probe = 0;
+        values.valid[i] = starts_inside(e, i, &probe) ? 0 : 1;
+        values.rays[i] += probe;
+      }
+      rays += values.rays[i];
     }
-    rays += values.rays[i];
   }
   return rays;
 }
