@@ -28,6 +28,11 @@ const Entry kRegistry[] = {
 
 }  // namespace
 
+void Integrator::trace_many(const CameraSample* samples, size_t count, Rgb* aovs, RayCounts& counts) const {
+  const size_t aov_count = aov_names().size();
+  for (size_t i = 0; i < count; ++i) trace(samples[i].ray, samples[i].pixel, samples[i].sample, aovs + i * aov_count, counts);
+}
+
 std::unique_ptr<Integrator> make_integrator(const std::string& name, const IntegratorInputs& inputs) {
   for (const Entry& e : kRegistry)
     if (name == e.name) return e.make(inputs);

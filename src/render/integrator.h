@@ -26,6 +26,13 @@ struct IntegratorInputs {
   const std::vector<VirtualPointLight>* vpls = nullptr;  // --expand-direct (4.4), else null
 };
 
+// One camera ray: the pixel and sample index seed every decision along its path.
+struct CameraSample {
+  Ray ray;
+  uint64_t pixel = 0;
+  uint32_t sample = 0;
+};
+
 class Integrator {
  public:
   virtual ~Integrator() = default;
@@ -33,6 +40,10 @@ class Integrator {
   virtual std::vector<std::string> aov_names() const = 0;
   // Adds this sample's value of every AOV to `aovs` (one Rgb per name, same order).
   virtual void trace(const Ray& camera_ray, uint64_t pixel, uint32_t sample, Rgb* aovs, RayCounts& counts) const = 0;
+  // trace() for `count` samples, sample i adding to aovs[i * aov_names().size() ...] (zeroed by
+  // the caller). Integrators that gain from working across samples (obscurance estimates traced
+  // as one ray stream) override it; each sample's values never depend on the others in the batch.
+  virtual void trace_many(const CameraSample* samples, size_t count, Rgb* aovs, RayCounts& counts) const;
 };
 
 // "obscurance" (ray-traced obscurances, ch. 6.1), "pathtrace" (reference), "ao" (pbrt-v4's

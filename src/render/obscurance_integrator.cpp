@@ -10,7 +10,7 @@
 namespace obscura {
 
 namespace {
-enum Aov { kFinal, kObscurance, kDiffuse, kDirect, kIndirect, kSpecular };
+enum Aov { kFinal, kObscurance, kDiffuse, kDirect, kIndirect, kSpecular, kAovCount };
 }
 
 ObscuranceIntegrator::ObscuranceIntegrator(const IntegratorInputs& inputs)
@@ -46,10 +46,51 @@ Rgb ObscuranceIntegrator::expanded_direct(Vec3 p, Vec3 ng, Vec3 ns, Rgb r, RayCo
   return r * sum * (1.0f / 3.14159265f);
 }
 
+struct ObscuranceIntegrator::Batch {
+  std::vector<ObscuranceQuery> queries;
+  std::vector<PendingObscurance> pending;  // one per query
+  std::vector<ObscuranceEstimate> estimates;
+  ObscuranceScratch scratch;
+};
+
 void ObscuranceIntegrator::trace(const Ray& camera_ray, uint64_t pixel, uint32_t sample, Rgb* aovs,
                                  RayCounts& counts) const {
+  const CameraSample cs{camera_ray, pixel, sample};
+  trace_many(&cs, 1, aovs, counts);
+}
+
+void ObscuranceIntegrator::trace_many(const CameraSample* samples, size_t count, Rgb* aovs, RayCounts& counts) const {
+  constexpr size_t aov_count = kAovCount;
+  // One per thread, kept warm: a batch allocates nothing once its vectors have grown.
+  thread_local Batch batch;
+  batch.queries.clear();
+  batch.pending.clear();
+  for (size_t i = 0; i < count; ++i) trace_path(samples[i], static_cast<uint32_t>(i), aovs + i * aov_count, counts, batch);
+  batch.estimates.resize(batch.queries.size());
+  estimator_->estimate_many(batch.queries.data(), batch.queries.size(), Dim::Obscurance, batch.estimates.data(),
+                            batch.scratch);
+  for (size_t q = 0; q < batch.queries.size(); ++q) {
+    const PendingObscurance& p = batch.pending[q];
+    const ObscuranceEstimate& w = batch.estimates[q];
+    counts.obscurance += w.traced;
+    Rgb* out = aovs + p.sample * aov_count;
+    const Rgb indirect = p.reflected * w.w;
+    out[kFinal] += p.throughput * indirect;
+    if (p.primary) {
+      out[kIndirect] += indirect;
+      if (p.front) out[kObscurance] += w.w;
+    } else {
+      out[kSpecular] += p.throughput * indirect;
+    }
+  }
+}
+
+void ObscuranceIntegrator::trace_path(const CameraSample& cs, uint32_t index, Rgb* aovs, RayCounts& counts,
+                                      Batch& batch) const {
   const RayScene& scene = in_.scene;
-  Ray ray = camera_ray;
+  const uint64_t pixel = cs.pixel;
+  const uint32_t sample = cs.sample;
+  Ray ray = cs.ray;
   Rgb throughput(1.0f);
   ++counts.camera;
   for (uint32_t depth = 0; depth < in_.render.max_depth; ++depth) {
@@ -89,17 +130,22 @@ void ObscuranceIntegrator::trace(const Ray& camera_ray, uint64_t pixel, uint32_t
       const Vec2 u_light = pixel_sampler_->get_2d(pixel, sample, dim + Dim::LightPoint);
       const float u_select = pixel_sampler_->get_1d(pixel, sample, dim + Dim::LightSelect);
       const Rgb direct = in_.lights.direct_lambert(sp.position, ng, ns, r, u_select, u_light, false, 1.0f, counts);
-      const ObscuranceEstimate w =
-          adaptive_ ? adaptive_->estimate(sp.position, ng, ns, element, Dim::Obscurance, *in_.obscurance.target_error,
-                                          in_.obscurance.max_rays)
-                    : estimator_->estimate(sp.position, ng, ns, element, Dim::Obscurance);
-      if (adaptive_) counts.record_batches(w.rays / adaptive_->batch_rays());
-      counts.obscurance += w.traced;
-      Rgb indirect = r * in_.ambient_intensity * w.w;
+      // Indirect light R(P) IA W(P): W now when adaptive, else once the batch's paths are done.
+      Rgb indirect(0.0f);
+      if (adaptive_) {
+        const ObscuranceEstimate w = adaptive_->estimate(sp.position, ng, ns, element, Dim::Obscurance,
+                                                         *in_.obscurance.target_error, in_.obscurance.max_rays);
+        counts.record_batches(w.rays / adaptive_->batch_rays());
+        counts.obscurance += w.traced;
+        indirect = r * in_.ambient_intensity * w.w;
+        if (primary && side == 0) aovs[kObscurance] += w.w;
+      } else {
+        batch.queries.push_back({sp.position, ng, ns, element});
+        batch.pending.push_back({index, r * in_.ambient_intensity, throughput, primary, side == 0});
+      }
       if (in_.vpls) indirect += expanded_direct(sp.position, ng, ns, r, counts);
       light += direct + indirect;
       if (primary && side == 0) {
-        aovs[kObscurance] += w.w;
         aovs[kDiffuse] += r;
         aovs[kDirect] += direct;
         aovs[kIndirect] += indirect;

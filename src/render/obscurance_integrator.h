@@ -18,8 +18,24 @@ class ObscuranceIntegrator final : public Integrator {
   static std::vector<std::string> aovs() { return {"final", "obscurance", "diffuse", "direct", "indirect", "specular"}; }
   std::vector<std::string> aov_names() const override { return aovs(); }
   void trace(const Ray& camera_ray, uint64_t pixel, uint32_t sample, Rgb* aovs, RayCounts& counts) const override;
+  // Follows every path of the batch first, then estimates all their obscurances together (W
+  // enters the image linearly, so it can wait), their rays traced as one Embree stream.
+  void trace_many(const CameraSample* samples, size_t count, Rgb* aovs, RayCounts& counts) const override;
 
  private:
+  // An obscurance estimate a path asked for, and where R(P) IA W goes in its sample's AOVs.
+  struct PendingObscurance {
+    uint32_t sample;    // in the batch
+    Rgb reflected;      // R(P) x IA: indirect light per unit of W
+    Rgb throughput;     // of the path up to this hit
+    bool primary;       // the camera ray's own hit: also the indirect (and obscurance) AOVs
+    bool front;         // the hit's reflection side (not its diffuse transmission)
+  };
+  struct Batch;
+  // One path; obscurance estimates go to `batch` instead of being computed here (except adaptive
+  // ones, whose ray count is not known in advance).
+  void trace_path(const CameraSample& cs, uint32_t index, Rgb* aovs, RayCounts& counts, Batch& batch) const;
+
   // Light from the important secondary reflectors (4.4): the virtual point lights within dmax.
   Rgb expanded_direct(Vec3 p, Vec3 ng, Vec3 ns, Rgb r, RayCounts& counts) const;
 

@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <mutex>
+#include <vector>
 
 #include "core/error.h"
 #include "render/integrator.h"
@@ -18,6 +19,9 @@ namespace obscura {
 
 namespace {
 constexpr uint32_t kTileSize = 16;
+// Camera samples per Integrator::trace_many call: at 8 spp x 5 obscurance rays, about 1,000
+// obscurance rays per Embree stream.
+constexpr size_t kBatchSamples = 128;
 }
 
 float default_dmax(const Bounds3& bounds) {
@@ -90,36 +94,58 @@ RenderResult render_image(const RayScene& scene, const Camera& camera, const Ren
     if (progress && progress->cancel.load(std::memory_order_relaxed)) return;
     const uint32_t x0 = (tile % tiles_x) * kTileSize, y0 = (tile / tiles_x) * kTileSize;
     const uint32_t x1 = std::min(x0 + kTileSize, render.width), y1 = std::min(y0 + kTileSize, render.height);
+    const uint32_t tile_width = x1 - x0, tile_pixels = tile_width * (y1 - y0);
     RayCounts rays;
     uint64_t tile_dropped = 0;
-    std::vector<Rgb> sum(aov_count), value(aov_count);
-    for (uint32_t y = y0; y < y1; ++y) {
-      for (uint32_t x = x0; x < x1; ++x) {
-        // Checked per pixel so Ctrl-C answers within one pixel's samples, even at huge spp.
-        if (progress && progress->cancel.load(std::memory_order_relaxed)) return;
-        const uint64_t pixel = uint64_t(y) * render.width + x;
-        std::fill(sum.begin(), sum.end(), Rgb(0.0f));
-        uint32_t kept = 0;
-        for (uint32_t s = 0; s < render.spp; ++s) {
-          const Vec2 jitter = pixel_sampler->get_2d(pixel, s, Dim::PixelFilter);
-          const Ray ray = pinhole.generate(x + jitter.x, y + jitter.y);
-          std::fill(value.begin(), value.end(), Rgb(0.0f));
-          integrator->trace(ray, pixel, s, value.data(), rays);
-          bool finite = true;
-          for (const Rgb& v : value) finite = finite && v.is_finite();
-          if (!finite) {
-            ++tile_dropped;
-            continue;
-          }
-          for (size_t a = 0; a < aov_count; ++a) sum[a] += value[a];
-          ++kept;
+    // The tile's samples, pixel by pixel in sample order, traced in batches of kBatchSamples (one
+    // call, so the integrator can share work across them); a batch depends only on the tile, never
+    // on threads. Per-pixel sums in sample order; Ctrl-C is checked between batches.
+    std::vector<Rgb> sum(size_t(tile_pixels) * aov_count, Rgb(0.0f));
+    std::vector<uint32_t> kept(tile_pixels, 0);
+    std::vector<CameraSample> batch;
+    std::vector<uint32_t> batch_pixel;  // tile-local pixel of each sample
+    std::vector<Rgb> value;
+    auto flush = [&] {
+      value.assign(batch.size() * aov_count, Rgb(0.0f));
+      integrator->trace_many(batch.data(), batch.size(), value.data(), rays);
+      for (size_t i = 0; i < batch.size(); ++i) {
+        const Rgb* v = &value[i * aov_count];
+        bool finite = true;
+        for (size_t a = 0; a < aov_count; ++a) finite = finite && v[a].is_finite();
+        if (!finite) {
+          ++tile_dropped;
+          continue;
         }
-        const float inv = kept > 0 ? 1.0f / kept : 0.0f;
-        for (size_t a = 0; a < aov_count; ++a) result.image.at(static_cast<int>(a), x, y) = sum[a] * inv;
+        Rgb* s = &sum[size_t(batch_pixel[i]) * aov_count];
+        for (size_t a = 0; a < aov_count; ++a) s[a] += v[a];
+        ++kept[batch_pixel[i]];
+      }
+      batch.clear();
+      batch_pixel.clear();
+    };
+    for (uint32_t local = 0; local < tile_pixels; ++local) {
+      const uint32_t x = x0 + local % tile_width, y = y0 + local / tile_width;
+      const uint64_t pixel = uint64_t(y) * render.width + x;
+      for (uint32_t s = 0; s < render.spp; ++s) {
+        const Vec2 jitter = pixel_sampler->get_2d(pixel, s, Dim::PixelFilter);
+        batch.push_back({pinhole.generate(x + jitter.x, y + jitter.y), pixel, s});
+        batch_pixel.push_back(local);
+        if (batch.size() == kBatchSamples) {
+          if (progress && progress->cancel.load(std::memory_order_relaxed)) return;
+          flush();
+        }
       }
     }
+    if (progress && progress->cancel.load(std::memory_order_relaxed)) return;
+    if (!batch.empty()) flush();
+    for (uint32_t local = 0; local < tile_pixels; ++local) {
+      const uint32_t x = x0 + local % tile_width, y = y0 + local / tile_width;
+      const float inv = kept[local] > 0 ? 1.0f / kept[local] : 0.0f;
+      for (size_t a = 0; a < aov_count; ++a)
+        result.image.at(static_cast<int>(a), x, y) = sum[size_t(local) * aov_count + a] * inv;
+    }
     if (progress) {
-      progress->done += uint64_t(x1 - x0) * (y1 - y0);
+      progress->done += tile_pixels;
       progress->rays += rays.total();
     }
     std::lock_guard<std::mutex> lock(merge);
