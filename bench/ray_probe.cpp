@@ -9,8 +9,10 @@
 // the texels of an atlas of N x N), and one more row times the whole bake job (run_bake: chunks,
 // the value store, the validity probe of atlas texels) on the same elements.
 //
-// Prints one markdown table row per method: rays, seconds, Mrays/s, ratio to the best Embree
-// method, and the W difference (must be 0 up to float summation order).
+// Methods are timed in interleaved rounds (best of --repeat each), so drifting load on a shared
+// machine hits them alike. Prints one markdown table row per method: rays, seconds, Mrays/s, ratio
+// to the best Embree method, and the W difference (0 up to float summation order; estimate_many
+// must equal estimate bit for bit).
 #include <embree3/rtcore.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -21,6 +23,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -104,18 +108,33 @@ struct HitPoint {
   uint64_t element;
 };
 
-// Best of `repeat` runs of `f`, each after an untimed `reset` (restoring the ray arrays).
-template <typename R, typename F>
-double best_seconds(uint32_t repeat, R&& reset, F&& f) {
-  double best = 1e30;
-  for (uint32_t r = 0; r < repeat; ++r) {
-    reset();
-    const auto t0 = Clock::now();
-    f();
-    best = std::min(best, std::chrono::duration<double>(Clock::now() - t0).count());
+// Times methods in interleaved rounds (A B C ... A B C ...) and keeps each one's best: on a shared,
+// noisy machine, load that drifts during the run then falls on every method alike, so the ratios
+// between rows are fair. `reset` runs untimed before each timed call (restoring ray arrays).
+class InterleavedTimer {
+ public:
+  size_t add(std::function<void()> reset, std::function<void()> run) {
+    methods_.push_back({std::move(reset), std::move(run), 1e30});
+    return methods_.size() - 1;
   }
-  return best;
-}
+  void run(uint32_t rounds) {
+    for (uint32_t r = 0; r < rounds; ++r)
+      for (Method& m : methods_) {
+        m.reset();
+        const auto t0 = Clock::now();
+        m.run();
+        m.best = std::min(m.best, std::chrono::duration<double>(Clock::now() - t0).count());
+      }
+  }
+  double best(size_t i) const { return methods_[i].best; }
+
+ private:
+  struct Method {
+    std::function<void()> reset, run;
+    double best;
+  };
+  std::vector<Method> methods_;
+};
 
 }  // namespace
 
@@ -187,7 +206,8 @@ int run(int argc, char** argv) {
   auto reset_occlusion = [&] {
     for (size_t i = 0; i < n; ++i) occlusion[i] = rays[i].ray;
   };
-  const double t_single = best_seconds(o.repeat, reset_work, [&] {
+  InterleavedTimer timer;
+  auto single_rays = [&] {
     arena.execute([&] {
       tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& r) {
         RTCIntersectContext ctx;
@@ -195,10 +215,9 @@ int run(int argc, char** argv) {
         for (size_t i = r.begin(); i != r.end(); ++i) rtcIntersect1(plain, &ctx, &work[i]);
       });
     });
-  });
-  // Keep the single-ray hits for validation before the stream runs overwrite `work`.
-  const std::vector<RTCRayHit> single_hits = work;
-  const double t_stream = best_seconds(o.repeat, reset_work, [&] {
+  };
+  const size_t i_single = timer.add(reset_work, single_rays);
+  const size_t i_stream = timer.add(reset_work, [&] {
     arena.execute([&] {
       tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& r) {
         RTCIntersectContext ctx;
@@ -208,7 +227,7 @@ int run(int argc, char** argv) {
       });
     });
   });
-  const double t_occluded = best_seconds(o.repeat, reset_occlusion, [&] {
+  const size_t i_occluded = timer.add(reset_occlusion, [&] {
     arena.execute([&] {
       tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& r) {
         RTCIntersectContext ctx;
@@ -222,7 +241,7 @@ int run(int argc, char** argv) {
   const ObscuranceEstimator est(rs, *falloff, *sampler, dmax, false, Rgb(1.0f));
   std::vector<float> w_estimator(points.size());
   uint64_t estimator_rays = 0;
-  const double t_estimator = best_seconds(o.repeat, [] {}, [&] {
+  const size_t i_estimator = timer.add([] {}, [&] {
     arena.execute([&] {
       tbb::parallel_for(tbb::blocked_range<size_t>(0, points.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t i = r.begin(); i != r.end(); ++i) {
@@ -232,9 +251,25 @@ int run(int argc, char** argv) {
       });
     });
   });
+  // The same estimates, many points per call: their rays traced as Embree streams.
+  std::vector<float> w_many(points.size());
+  const size_t i_many = timer.add([] {}, [&] {
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, points.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
+        ObscuranceScratch scratch;
+        std::vector<ObscuranceQuery> queries;
+        std::vector<ObscuranceEstimate> estimates(r.size());
+        for (size_t i = r.begin(); i != r.end(); ++i)
+          queries.push_back({points[i].p, points[i].ng, points[i].ns, points[i].element});
+        est.estimate_many(queries.data(), queries.size(), Dim::Obscurance, estimates.data(), scratch);
+        for (size_t i = r.begin(); i != r.end(); ++i) w_many[i] = estimates[i - r.begin()].w.r;
+      });
+    });
+  });
   // The whole bake job on the same elements (no colour bleeding, sqrt rho, halton: the same rays).
-  double t_bake = 0;
+  size_t i_bake = 0;
   uint64_t bake_rays = 0;
+  std::unique_ptr<Baker> baker;
   if (!o.bake.empty()) {
     ObscuranceSettings obscurance;
     obscurance.dmax = dmax;
@@ -243,14 +278,22 @@ int run(int argc, char** argv) {
     render.sampler = "halton";
     render.seed = 1;
     render.threads = o.threads;
-    const Baker baker(rs, elements, bake, obscurance, render);
-    BakeJobOptions job;
-    job.threads = o.threads;
-    t_bake = best_seconds(o.repeat, [] {}, [&] {
+    baker = std::make_unique<Baker>(rs, elements, bake, obscurance, render);
+    i_bake = timer.add([] {}, [&] {
+      BakeJobOptions job;
+      job.threads = o.threads;
       BakeValues values;
-      bake_rays = run_bake(baker, values, job, nullptr).rays;
+      bake_rays = run_bake(*baker, values, job, nullptr).rays;
     });
   }
+  timer.run(o.repeat);
+  const double t_single = timer.best(i_single), t_stream = timer.best(i_stream), t_occluded = timer.best(i_occluded);
+  const double t_estimator = timer.best(i_estimator), t_many = timer.best(i_many);
+  const double t_bake = o.bake.empty() ? 0 : timer.best(i_bake);
+  // The single-ray hits, for validation (the stream and occlusion rounds overwrote `work`).
+  reset_work();
+  single_rays();
+  const std::vector<RTCRayHit>& single_hits = work;
   for (const HitPoint& hp : points) {
     const Frame frame(hp.ns);
     for (uint32_t i = 0; i < o.rays; ++i)
@@ -272,7 +315,10 @@ int run(int argc, char** argv) {
     w_estimator_sum += w_estimator[p];
   }
   const double w_error = std::fabs(w_probe_sum - w_estimator_sum) / std::max<size_t>(1, points.size());
-  const bool valid = estimator_rays == n && w_error < 1e-5;
+  // estimate_many must equal estimate bit for bit.
+  double w_many_error = 0;
+  for (size_t p = 0; p < points.size(); ++p) w_many_error = std::max(w_many_error, double(std::fabs(w_many[p] - w_estimator[p])));
+  const bool valid = estimator_rays == n && w_error < 1e-5 && w_many_error == 0;
 
   const double best = std::max({n / t_single, n / t_stream});
   std::printf("| scene | triangles | method | rays | seconds | Mrays/s | vs best Embree | W mean abs diff |\n");
@@ -285,7 +331,8 @@ int run(int argc, char** argv) {
   row("Embree rtcIntersect1 (closest, dmax)", n, t_single, -1);
   row("Embree rtcIntersect1M stream (closest, dmax)", n, t_stream, -1);
   row("Embree rtcOccluded1 (any hit, dmax)", n, t_occluded, -1);
-  row("obscura estimator (sqrt rho, halton)", estimator_rays, t_estimator, w_error);
+  row("obscura estimate, one point per call (sqrt rho, halton)", estimator_rays, t_estimator, w_error);
+  row("obscura estimate_many, as render and bake use it", estimator_rays, t_many, w_many_error);
   if (!o.bake.empty()) row("obscura bake job (run_bake)", bake_rays, t_bake, -1);
   std::printf("\n%s %zu, %u rays each, dmax %.4g, threads %s; validation %s\n", o.bake.empty() ? "hit points" : ("bake elements (" + o.bake + ")").c_str(), points.size(), o.rays, dmax,
               o.threads ? std::to_string(o.threads).c_str() : "all", valid ? "passed" : "FAILED");

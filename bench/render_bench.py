@@ -4,7 +4,8 @@ rays per hit = 40 obscurance rays per pixel) on the Cornell box and the shared i
 the Embree ray-throughput probe (bench/ray_probe.cpp) on the same scene and the same kind of rays.
 
 Prints a markdown table: scene, triangles, settings, seconds, rays, Mrays/s, peak memory, and the
-ratio of obscura's estimator to the probe's best Embree method (the limit on this machine).
+ratio of obscura's estimator (estimate_many, the path render and bake use) to the probe's best
+Embree method (the limit on this machine).
 The probe validates as it times (W rebuilt from Embree's hits must equal the estimator's).
 
     bench/render_bench.py [--build build/release] [--scenes cornell,sibenik,living_room,kitchen]
@@ -44,7 +45,8 @@ def probe(build, scene, args):
         if len(cells) >= 6 and re.match(r"^[0-9.]+$", cells[5]):
             rows[cells[2]] = float(cells[5])
     best = max(v for k, v in rows.items() if k.startswith("Embree rtcIntersect"))
-    estimator = next(v for k, v in rows.items() if k.startswith("obscura estimator"))
+    # The estimator path `render` and `bake` use (many points per call, streams of rays).
+    estimator = next(v for k, v in rows.items() if k.startswith("obscura estimate_many"))
     return best, estimator, rows
 
 
