@@ -48,6 +48,8 @@ struct BakeOptions {
   EstimatorOptions estimator;
 };
 
+constexpr const char* kBakeSampler = "sobol";
+
 std::string extension_of(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -77,6 +79,11 @@ int run_bake_command(const BakeOptions& o) {
   LoadedScene loaded = load_for_command(o.scene);
   ObscuranceSettings& obscurance = loaded.obscurance;
   RenderSettings& render = loaded.render;
+  // Bakes cast 64-1024 rays per element, where the Owen-scrambled Sobol' nets give a lower error
+  // than Halton at the same rays (bench/RESULTS.md, issue 3); renders' few rays per hit favour
+  // Halton. The default unless the command line or the scene's render settings name a sampler.
+  const bool scene_names_sampler = loaded.scene.settings.contains("render") && loaded.scene.settings["render"].contains("sampler");
+  if (!scene_names_sampler) render.sampler = kBakeSampler;
   o.estimator.apply(obscurance, render);
   if (o.threads) render.threads = *o.threads;
   validate(obscurance);
@@ -278,7 +285,7 @@ Command add_bake_command(CLI::App& app) {
   c->add_option("--checkpoint-interval", o->checkpoint_interval, "Seconds between checkpoint saves (default 30)");
   c->add_option("--threads", o->threads, "Worker threads (default: all cores)");
   c->add_flag("--progress", o->progress, "Draw the progress bar even when stderr is not a terminal");
-  o->estimator.add_to(*c);
+  o->estimator.add_to(*c, kBakeSampler);
   return [o] { return run_bake_command(*o); };
 }
 

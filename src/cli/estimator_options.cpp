@@ -43,13 +43,14 @@ Vec3 parse_vec3(const std::string& text, const std::string& option) {
   return {v[0], v[1], v[2]};
 }
 
-void EstimatorOptions::add_to(CLI::App& app) {
+void EstimatorOptions::add_to(CLI::App& app, const std::string& default_sampler) {
   app.add_option("--dmax", dmax, "Maximum obscurance distance (default: 0.4 x the scene's largest extent)");
   app.add_option("--rho", rho, "Falloff rho(d): sqrt (default), exp, step (ambient occlusion), linear")
       ->check(CLI::IsMember({"sqrt", "exp", "step", "linear"}));
   app.add_option("--color-bleeding", color_bleeding, "Colour bleeding, eq. 4.1: on (default) or off")
       ->check(CLI::IsMember({"on", "off"}));
-  app.add_option("--sampler", sampler, "Point set: random, systematic, stratified, halton (default), sobol, r2")
+  app.add_option("--sampler", sampler,
+                 "Point set: random, systematic, stratified, halton, sobol, r2 (default " + default_sampler + ")")
       ->check(CLI::IsMember(sampler_names()));
   app.add_option("--seed", seed, "Random seed (default 0); the same seed gives the same result on any thread count");
   app.add_option("--ambient-intensity", ambient_intensity, "Override IA (r,g,b radiance), eq. 3.3/4.2");

@@ -22,7 +22,8 @@ struct EstimatorOptions {
   std::optional<uint32_t> lightshot_paths, vpls;
   bool expand_direct = false;
 
-  void add_to(CLI::App& app);
+  // `default_sampler` only names the default in the help text.
+  void add_to(CLI::App& app, const std::string& default_sampler = "halton");
   // Overrides the fields of `obscurance` / `render` that were given on the command line.
   void apply(ObscuranceSettings& obscurance, RenderSettings& render) const;
 };

@@ -23,21 +23,32 @@ uint64_t perm_key(uint64_t key) { return hash_combine(key, 2); }
 
 }  // namespace
 
+namespace {
+
+// The random bits of the scramble tree, 64 per SplitMix finaliser: node (level d, prefix q) flips
+// its digit by bit q mod 64 of the hash of (d, q / 64), and the digits below the tree's `levels`
+// are the 32-bit half (prefix mod 2) of the hash of (levels, prefix / 2). (level, group) is
+// injective in the low 38 bits, the key (already a hash) fills the rest, and mix64 is a
+// bijection with full avalanche, so every node and every leaf gets its own uniform bits; a whole
+// set's tree then costs about count / 64 hashes instead of levels per point.
+uint64_t node_bits(uint64_t key, uint32_t d, uint32_t q) { return mix64(key ^ ((uint64_t{d} << 32) | (q >> 6))); }
+uint32_t node_flip(uint64_t bits, uint32_t q) { return static_cast<uint32_t>(bits >> (q & 63)) & 1u; }
+uint32_t leaf_low_bits(uint64_t key, uint32_t levels, uint32_t prefix) {
+  const uint64_t h = mix64(key ^ ((uint64_t{levels} << 32) | (prefix >> 1)));
+  return static_cast<uint32_t>(prefix & 1u ? h >> 32 : h);
+}
+
+}  // namespace
+
 uint32_t owen_scramble(uint32_t value, uint64_t key, uint32_t levels) {
-  // One SplitMix finaliser per node of the tree: (level, prefix) is injective in the low 38 bits,
-  // the key (already a hash) fills the rest, and mix64 is a bijection with full avalanche, so
-  // every node gets its own well-mixed bit with one mix instead of hash_combine's two (the
-  // scramble is up to 14 node hashes per point, a visible share of an image's time).
   uint32_t out = 0;
   for (uint32_t d = 0; d < levels; ++d) {
     const uint32_t prefix = d == 0 ? 0u : value >> (32 - d);  // the d digits above digit d
-    const uint32_t flip = static_cast<uint32_t>(mix64(key ^ ((uint64_t{d} << 32) | prefix)) >> 63);
-    out |= (((value >> (31 - d)) & 1u) ^ flip) << (31 - d);
+    out |= (((value >> (31 - d)) & 1u) ^ node_flip(node_bits(key, d, prefix), prefix)) << (31 - d);
   }
   if (levels < 32) {
     const uint32_t prefix = levels == 0 ? 0u : value >> (32 - levels);
-    const uint32_t low = static_cast<uint32_t>(mix64(key ^ ((uint64_t{levels} << 32) | prefix)) >> 32);
-    out |= low & (0xffffffffu >> levels);
+    out |= leaf_low_bits(key, levels, prefix) & (0xffffffffu >> levels);
   }
   return out;
 }
@@ -82,9 +93,51 @@ void SobolSampler::get_2d_set(uint64_t element, uint32_t dim, Vec2* out) const {
   for (uint32_t i = 0; i < count(); ++i) out[i] = point(key, perm[i]);
 }
 
+namespace {
+
+// The top-`levels` flip masks of owen_scramble for every leaf of the tree (every `levels`-digit
+// prefix), built level by level: each node's flip is drawn once and shared by the leaves below
+// it. masks[p] XOR p's digits are the scrambled top digits of any value with prefix p, exactly
+// as owen_scramble computes them.
+void leaf_flip_masks(uint64_t key, uint32_t levels, std::vector<uint32_t>& masks) {
+  masks.assign(size_t{1} << levels, 0u);
+  // After level d, masks[q] (q < 2^(d+1)) holds the flips of digits 0..d for prefix q; children
+  // are written from the top down so each parent is read before it is overwritten.
+  for (uint32_t d = 0; d < levels; ++d) {
+    uint64_t bits = 0;
+    for (uint32_t q = (1u << d); q-- > 0;) {
+      if ((q & 63) == 63 || q == (1u << d) - 1) bits = node_bits(key, d, q);
+      const uint32_t parent = masks[q] | (node_flip(bits, q) << (31 - d));
+      masks[2 * q] = parent;
+      masks[2 * q + 1] = parent;
+    }
+  }
+}
+
+// owen_scramble(value, key, levels) given the leaf masks of (key, levels).
+uint32_t scramble_with_masks(uint32_t value, uint64_t key, uint32_t levels, const std::vector<uint32_t>& masks) {
+  if (levels == 0) return leaf_low_bits(key, 0, 0);
+  const uint32_t prefix = value >> (32 - levels);
+  const uint32_t top = (value ^ masks[prefix]) & ~(0xffffffffu >> levels);
+  if (levels == 32) return top;
+  return top | (leaf_low_bits(key, levels, prefix) & (0xffffffffu >> levels));
+}
+
+}  // namespace
+
 void SobolSampler::get_2d_unordered_set(uint64_t element, uint32_t dim, Vec2* out) const {
   const uint64_t key = slot(element, 0, dim, false).round_key();
-  for (uint32_t i = 0; i < count(); ++i) out[i] = point(key, i);
+  if (levels_ > 16) {  // a tree larger than the set is not worth building
+    for (uint32_t i = 0; i < count(); ++i) out[i] = point(key, i);
+    return;
+  }
+  thread_local std::vector<uint32_t> x_masks, y_masks;  // kept warm: no allocation per set
+  const uint64_t kx = x_key(key), ky = y_key(key);
+  leaf_flip_masks(kx, levels_, x_masks);
+  leaf_flip_masks(ky, levels_, y_masks);
+  for (uint32_t i = 0; i < count(); ++i)
+    out[i] = {fixed_to_float(scramble_with_masks(x_[i], kx, levels_, x_masks)),
+              fixed_to_float(scramble_with_masks(y_[i], ky, levels_, y_masks))};
 }
 
 float SobolSampler::sample_1d(uint64_t element, uint32_t index, uint32_t dim) const {

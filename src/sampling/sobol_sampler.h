@@ -6,8 +6,9 @@
 //
 // Scrambling is exact, not an approximation by a few multiplications: for count <= 2^m the first
 // count points have distinct m-digit prefixes in each coordinate, so the top m digits are flipped
-// by a hash of (level, prefix) and the digits below, which in a full Owen tree would be flipped
-// independently per point, are replaced by uniform bits hashed from the full prefix.
+// by hashed bits of (level, prefix) and the digits below, which in a full Owen tree would be
+// flipped independently per point, are replaced by uniform bits hashed from the full prefix. A
+// whole set (get_2d_unordered_set) draws each tree node once, 64 nodes per hash.
 //
 // Index order is scrambled like Halton's (a seeded permutation of [0, count) per key), so index i
 // does not pick the same Sobol' point in every dimension. Indices past count start a fresh

@@ -280,7 +280,7 @@ namespace {
 // The unordered set is the same multiset of points as the ordered one.
 TEST(SamplerSet, UnorderedHoldsTheSamePoints) {
   for (const std::string& name : sampler_names())
-    for (uint32_t count : {1u, 5u, 16u, 100u}) {
+    for (uint32_t count : {1u, 2u, 5u, 16u, 100u, 256u, 1000u}) {
       const auto s = make_sampler(name, count, 99);
       std::vector<Vec2> a(count), b(count);
       s->get_2d_set(31, 3, a.data());
