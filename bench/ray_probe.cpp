@@ -318,7 +318,12 @@ int run(int argc, char** argv) {
   // estimate_many must equal estimate bit for bit.
   double w_many_error = 0;
   for (size_t p = 0; p < points.size(); ++p) w_many_error = std::max(w_many_error, double(std::fabs(w_many[p] - w_estimator[p])));
-  const bool valid = estimator_rays == n && w_error < 1e-5 && w_many_error == 0;
+  // Rays that meet mirrors or glass are followed by the estimator (obscurance/nondiffuse.h), so W
+  // rebuilt from the first hits alone can only be checked where every material is diffuse.
+  bool diffuse_only = true;
+  for (const SceneObject& object : scene.objects)
+    diffuse_only = diffuse_only && scene.materials[object.material].is_purely_diffuse();
+  const bool valid = estimator_rays == n && (!diffuse_only || w_error < 1e-5) && w_many_error == 0;
 
   const double best = std::max({n / t_single, n / t_stream});
   std::printf("| scene | triangles | method | rays | seconds | Mrays/s | vs best Embree | W mean abs diff |\n");
@@ -334,8 +339,10 @@ int run(int argc, char** argv) {
   row("obscura estimate, one point per call (sqrt rho, halton)", estimator_rays, t_estimator, w_error);
   row("obscura estimate_many, as render and bake use it", estimator_rays, t_many, w_many_error);
   if (!o.bake.empty()) row("obscura bake job (run_bake)", bake_rays, t_bake, -1);
-  std::printf("\n%s %zu, %u rays each, dmax %.4g, threads %s; validation %s\n", o.bake.empty() ? "hit points" : ("bake elements (" + o.bake + ")").c_str(), points.size(), o.rays, dmax,
-              o.threads ? std::to_string(o.threads).c_str() : "all", valid ? "passed" : "FAILED");
+  std::printf("\n%s %zu, %u rays each, dmax %.4g, threads %s; validation %s%s\n",
+              o.bake.empty() ? "hit points" : ("bake elements (" + o.bake + ")").c_str(), points.size(), o.rays, dmax,
+              o.threads ? std::to_string(o.threads).c_str() : "all", valid ? "passed" : "FAILED",
+              diffuse_only ? "" : " (non-diffuse materials: W against Embree's first hits not checked, estimate_many against estimate is)");
   rtcReleaseScene(plain);
   return valid ? 0 : 1;
 }
