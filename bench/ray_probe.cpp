@@ -12,7 +12,8 @@
 // Methods are timed in interleaved rounds (best of --repeat each), so drifting load on a shared
 // machine hits them alike. Prints one markdown table row per method: rays, seconds, Mrays/s, ratio
 // to the best Embree method, and the W difference (0 up to float summation order; estimate_many
-// must equal estimate bit for bit).
+// must equal estimate up to the few float ULPs by which Embree's stream and single-ray triangle
+// tests can differ).
 #include <embree3/rtcore.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -315,7 +316,7 @@ int run(int argc, char** argv) {
     w_estimator_sum += w_estimator[p];
   }
   const double w_error = std::fabs(w_probe_sum - w_estimator_sum) / std::max<size_t>(1, points.size());
-  // estimate_many must equal estimate bit for bit.
+  // estimate_many must equal estimate up to Embree's stream arithmetic (float ULPs in a hit's t).
   double w_many_error = 0;
   for (size_t p = 0; p < points.size(); ++p) w_many_error = std::max(w_many_error, double(std::fabs(w_many[p] - w_estimator[p])));
   // Rays that meet mirrors or glass are followed by the estimator (obscurance/nondiffuse.h), so W
@@ -323,7 +324,7 @@ int run(int argc, char** argv) {
   bool diffuse_only = true;
   for (const SceneObject& object : scene.objects)
     diffuse_only = diffuse_only && scene.materials[object.material].is_purely_diffuse();
-  const bool valid = estimator_rays == n && (!diffuse_only || w_error < 1e-5) && w_many_error == 0;
+  const bool valid = estimator_rays == n && (!diffuse_only || w_error < 1e-5) && w_many_error < 1e-6;
 
   const double best = std::max({n / t_single, n / t_stream});
   std::printf("| scene | triangles | method | rays | seconds | Mrays/s | vs best Embree | W mean abs diff |\n");

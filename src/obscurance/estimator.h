@@ -56,9 +56,11 @@ class ObscuranceEstimator {
   // obscurance hemisphere faces). `element` seeds the sampler (pixel sample, texel, vertex).
   ObscuranceEstimate estimate(Vec3 p, Vec3 ng, Vec3 ns, uint64_t element, uint32_t dimension) const;
 
-  // estimate() of `count` points, out[i] bit for bit equal to estimate(queries[i]..., dimension),
-  // with the rays of many points traced as one Embree stream (about 20 % faster per ray for the
-  // 5-ray estimates of a render; bench/ray_probe.cpp).
+  // estimate() of `count` points, with the rays of many points traced as one Embree stream (about
+  // 20 % faster per ray for the 5-ray estimates of a render; bench/ray_probe.cpp). out[i] equals
+  // estimate(queries[i]..., dimension) up to Embree's stream arithmetic, whose triangle tests can
+  // put a hit a float ULP or two from the single-ray one (measured: |dW| <= 6e-8 on sibenik);
+  // the same queries always give the same bits.
   void estimate_many(const ObscuranceQuery* queries, size_t count, uint32_t dimension, ObscuranceEstimate* out,
                      ObscuranceScratch& scratch) const;
 

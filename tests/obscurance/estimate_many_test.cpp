@@ -1,10 +1,13 @@
 // estimate_many (the rays of many points traced as Embree streams) against estimate (one point,
-// single rays): the same estimates bit for bit, for every sampler, falloff, colour bleeding,
-// non-diffuse materials (mirrors, glass, mixed), and ray counts below, at and above what one
-// stream holds. Bakes and renders switch between the two paths, so any difference would make
-// results depend on how the work was grouped.
+// single rays): the same estimates for every sampler, falloff, colour bleeding, non-diffuse
+// material (mirrors, glass, mixed), and ray counts below, at and above what one stream holds.
+// Embree's stream and single-ray triangle tests may place a hit a float ULP or two apart, so W
+// may differ by a few ULPs (kUlps below); any logic difference (another sample, a lost ray, a
+// wrong weight) moves W by orders of magnitude more. Ray counts must match exactly, and a
+// second call must reproduce the first bit for bit.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <ostream>
 #include <string>
@@ -22,6 +25,14 @@ namespace obscura {
 namespace {
 
 bool same_bits(const Rgb& a, const Rgb& b) { return std::memcmp(&a, &b, sizeof(Rgb)) == 0; }
+
+// W lies in [0, 1]: 4 ULPs of 1.
+constexpr float kUlps = 4 * 0x1p-24f;
+bool close(const Rgb& a, const Rgb& b, float tolerance) {
+  for (int c = 0; c < 3; ++c)
+    if (!(std::fabs(a[c] - b[c]) <= tolerance)) return false;
+  return true;
+}
 
 // Surface points of `rs`, found by rays from the middle of its bounds in well-spread directions,
 // with their normals turned towards the ray (the side the obscurance hemisphere faces).
@@ -51,7 +62,7 @@ void PrintTo(const Case& c, std::ostream* os) {
 
 class EstimateMany : public ::testing::TestWithParam<Case> {};
 
-TEST_P(EstimateMany, EqualsEstimateBitForBit) {
+TEST_P(EstimateMany, EqualsEstimate) {
   const Case c = GetParam();
   const Scene scene = load_scene(c.scene);
   EmbreeDevice device(1);
@@ -70,7 +81,8 @@ TEST_P(EstimateMany, EqualsEstimateBitForBit) {
   for (size_t i = 0; i < points.size(); ++i) {
     const ObscuranceQuery& q = points[i];
     const ObscuranceEstimate one = est.estimate(q.p, q.ng, q.ns, q.element, Dim::Obscurance);
-    const bool same = same_bits(one.w, many[i].w) && same_bits(one.variance, many[i].variance) &&
+    // The variance is of one ray's value: up to 1, its error like W's times the ray count.
+    const bool same = close(one.w, many[i].w, kUlps) && close(one.variance, many[i].variance, kUlps * c.rays) &&
                       one.rays == many[i].rays && one.traced == many[i].traced;
     if (!same && ++differing <= 3)
       ADD_FAILURE() << "point " << i << ": estimate " << one.w.r << " " << one.w.g << " " << one.w.b << " ("
