@@ -91,15 +91,17 @@ bool Baker::starts_inside(const BakeElement& e, size_t index, uint32_t* rays) co
   if (n == 0) return false;
   const Frame frame(e.normal);
   const Vec3 origin = offset_origin(e.origin, e.geometric_normal);
+  // A majority vote: stop as soon as the remaining rays cannot change it (the same answer as all
+  // n; an open texel is decided after n / 2 rays).
   uint32_t back = 0;
-  for (uint32_t j = 0; j < n; ++j) {
+  for (uint32_t j = 0; j < n && 2 * back <= n && 2 * (back + (n - j)) > n; ++j) {
     const Vec3 dir = frame.to_world(cosine_hemisphere(sampler_->get_2d(index, j, Dim::BsdfDirection)));
     if (!(dot(dir, e.geometric_normal) > 0)) continue;
     const Ray ray{origin, dir};
     Hit hit;
+    ++*rays;
     if (scene_.intersect(ray, &hit) && !scene_.surface(ray, hit).front_face) ++back;
   }
-  *rays += n;
   return 2 * back > n;
 }
 

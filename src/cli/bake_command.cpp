@@ -170,10 +170,6 @@ int run_bake_command(const BakeOptions& o) {
       {"rays", stats.rays},
       {"seconds", stats.seconds},
       {"cpu_seconds", stats.cpu_seconds},
-      // Of `rays`: the atlas texels' inside-geometry probe (every texel baked in this run casts them).
-      {"probe_rays", bake.target == BakeTarget::Atlas
-                         ? uint64_t(elements.elements.size() - stats.resumed_elements) * bake.invalid_probe_rays
-                         : 0},
       {"build_seconds", scene.build_seconds()},
       {"mrays_per_s", mrays},
       {"triangles", loaded.scene.triangle_count()},
