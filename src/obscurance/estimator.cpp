@@ -230,7 +230,7 @@ void ObscuranceEstimator::estimate_many(const ObscuranceQuery* queries, size_t c
       for (uint32_t k = 0; k < n; ++k) {
         if (!(dot(s.directions[k], q.ng) > 0)) continue;  // blocked by the surface itself: adds 0
         s.stream.push(Ray{origin, s.directions[k], dmax_});
-        s.sample.push_back(k);
+        if (any_special_) s.sample.push_back(k);  // only `follow` needs the sample index
       }
       s.traced.push_back(static_cast<uint32_t>(s.stream.size()) - s.first_ray.back());
     }
@@ -256,7 +256,7 @@ void ObscuranceEstimator::estimate_many(const ObscuranceQuery* queries, size_t c
         }
       } else {
         for (size_t g = 0; g < q1 - q0; ++g) {
-        for (uint32_t j = s.first_ray[g]; j < s.first_ray[g + 1]; ++j) {
+          for (uint32_t j = s.first_ray[g]; j < s.first_ray[g + 1]; ++j) {
             Hit hit;
             const bool found = s.stream.hit(j, &hit);
             s.distance[j] = dmax_;
@@ -269,8 +269,19 @@ void ObscuranceEstimator::estimate_many(const ObscuranceQuery* queries, size_t c
     }
     for (size_t g = 0; g < q1 - q0; ++g) {
       double sum[3] = {0, 0, 0}, sum2[3] = {0, 0, 0};
-      for (uint32_t j = s.first_ray[g]; j < s.first_ray[g + 1]; ++j)
-        accumulate(value(static_cast<Outcome>(s.outcome[j]), s.rho[j], s.reflectivity[j]), sum, sum2);
+      if (color_bleeding_) {
+        for (uint32_t j = s.first_ray[g]; j < s.first_ray[g + 1]; ++j)
+          accumulate(value(static_cast<Outcome>(s.outcome[j]), s.rho[j], s.reflectivity[j]), sum, sum2);
+      } else {
+        // Grey values: one channel summed, the same operations as each of the three.
+        for (uint32_t j = s.first_ray[g]; j < s.first_ray[g + 1]; ++j) {
+          const float v = value(static_cast<Outcome>(s.outcome[j]), s.rho[j], s.reflectivity[j]).r;
+          sum[0] += v;
+          sum2[0] += double(v) * v;
+        }
+        sum[1] = sum[2] = sum[0];
+        sum2[1] = sum2[2] = sum2[0];
+      }
       out[q0 + g] = ObscuranceEstimate::from_sums(sum, sum2, n, s.traced[g]);
     }
     q0 = q1;
