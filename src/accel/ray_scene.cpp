@@ -91,6 +91,7 @@ RayScene::RayScene(const EmbreeDevice& device, const Scene& scene) : scene_(scen
   }
   rtcCommitScene(handle_);
   device.check("building the ray-tracing scene");
+  packet_streams_ = scene.triangle_count() <= kPacketStreamTriangles;
   build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
@@ -100,6 +101,10 @@ void RayScene::intersect(RayStream& stream) const {
   if (stream.rays_.empty()) return;
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
+  if (!packet_streams_) {
+    for (RTCRayHit& rh : stream.rays_) rtcIntersect1(handle_, &context, &rh);
+    return;
+  }
   // Rays leaving nearby points in a hemisphere: coherent enough for Embree's stream sorting.
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   rtcIntersect1M(handle_, &context, stream.rays_.data(), static_cast<unsigned>(stream.rays_.size()), sizeof(RTCRayHit));
@@ -109,6 +114,10 @@ void RayScene::occluded(RayStream& stream) const {
   if (stream.rays_.empty()) return;
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
+  if (!packet_streams_) {
+    for (RTCRayHit& rh : stream.rays_) rtcOccluded1(handle_, &context, &rh.ray);
+    return;
+  }
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   rtcOccluded1M(handle_, &context, &stream.rays_.data()->ray, static_cast<unsigned>(stream.rays_.size()),
                 sizeof(RTCRayHit));

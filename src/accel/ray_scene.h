@@ -38,9 +38,14 @@ class RayScene {
   // True if anything lies in (0, ray.tmax]. Thread-safe.
   bool occluded(const Ray& ray) const;
   // The same two queries for every ray of `stream`, read back with stream.hit() / occluded().
-  // Identical answers to the single-ray calls, in one Embree call. Thread-safe (distinct streams).
+  // Thread-safe (distinct streams). Tiny scenes go to Embree's packet streams (rtcIntersect1M),
+  // others ray by ray in one tight loop: bench/ray_probe.cpp measured streams 7 % faster than
+  // single rays on the 32-triangle Cornell box and 19-20 % slower at 740, 17k and 167k-1M
+  // triangles. Single rays answer exactly as intersect(ray); streams can differ in the last bits
+  // of t and, rarely, for a ray starting within float precision of another surface, on the hit.
   void intersect(RayStream& stream) const;
   void occluded(RayStream& stream) const;
+  static constexpr size_t kPacketStreamTriangles = 256;
 
   SurfacePoint surface(const Ray& ray, const Hit& hit) const;
   const Scene& scene() const { return scene_; }
@@ -53,6 +58,7 @@ class RayScene {
   RTCScene handle_ = nullptr;
   Bounds3 bounds_;
   double build_seconds_ = 0;
+  bool packet_streams_ = false;  // see intersect(RayStream&)
   std::vector<detail::AlphaCut> alpha_cuts_;  // one per alpha-cut object
 };
 

@@ -1,7 +1,8 @@
-// Many independent rays traced by one call (Embree's rtcIntersect1M / rtcOccluded1M streams).
-// For the short obscurance rays of many points at once: a stream keeps Embree's traversal code
-// and branch history warm, where single rays interleaved with sample generation and shading
-// reach about 80 % of its rate (bench/ray_probe.cpp). Reused between batches without reallocating.
+// Many independent rays traced by one call (RayScene::intersect(RayStream&)): back to back, or as
+// Embree's packet streams on tiny scenes. For the short obscurance rays of many points at once:
+// traced together they keep Embree's traversal code and branch history warm, where single rays
+// interleaved with sample generation and shading lose 7-20 % of its rate (bench/ray_probe.cpp).
+// Reused between batches without reallocating.
 #pragma once
 
 #include <embree3/rtcore.h>

@@ -110,8 +110,8 @@ uint64_t Baker::bake_range(size_t first, size_t last, BakeValues& values, const 
   uint64_t rays = 0;
   *stopped = false;
   // Vertices and texels with a fixed ray count are estimated a group at a time, their rays traced
-  // as one Embree stream (estimate_many: the same values as one at a time, up to a float ULP in
-  // a hit distance; groups start at `first`, so a resumed bake forms the same groups).
+  // together (estimate_many: the same values as one at a time, except for a float ULP on tiny
+  // scenes; groups start at `first`, so a resumed bake forms the same groups).
   const bool grouped = elements_.target != BakeTarget::Patch && !adaptive_;
   const bool grouped_ao = grouped && bake_.ao && !ao_from_w_ && !ao_adaptive_;
   constexpr size_t kGroup = 64;

@@ -56,11 +56,13 @@ class ObscuranceEstimator {
   // obscurance hemisphere faces). `element` seeds the sampler (pixel sample, texel, vertex).
   ObscuranceEstimate estimate(Vec3 p, Vec3 ng, Vec3 ns, uint64_t element, uint32_t dimension) const;
 
-  // estimate() of `count` points, with the rays of many points traced as one Embree stream (about
-  // 20 % faster per ray for the 5-ray estimates of a render; bench/ray_probe.cpp). out[i] equals
-  // estimate(queries[i]..., dimension) up to Embree's stream arithmetic, whose triangle tests can
-  // put a hit a float ULP or two from the single-ray one (measured: |dW| <= 6e-8 on sibenik);
-  // the same queries always give the same bits.
+  // estimate() of `count` points, their rays generated together and traced in one RayStream:
+  // 7-20 % faster per ray than one point per call for the 5-ray estimates of a render
+  // (bench/ray_probe.cpp), because Embree's code stays warm. out[i] equals
+  // estimate(queries[i]..., dimension) bit for bit where the scene traces streams ray by ray (all
+  // but tiny scenes, see RayScene::intersect(RayStream&)); on tiny ones Embree's packet streams
+  // can move a hit's t by a float ULP or two. The same queries in the same order always give the
+  // same bits.
   void estimate_many(const ObscuranceQuery* queries, size_t count, uint32_t dimension, ObscuranceEstimate* out,
                      ObscuranceScratch& scratch) const;
 

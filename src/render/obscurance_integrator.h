@@ -19,7 +19,7 @@ class ObscuranceIntegrator final : public Integrator {
   std::vector<std::string> aov_names() const override { return aovs(); }
   void trace(const Ray& camera_ray, uint64_t pixel, uint32_t sample, Rgb* aovs, RayCounts& counts) const override;
   // Follows every path of the batch first, then estimates all their obscurances together (W
-  // enters the image linearly, so it can wait), their rays traced as one Embree stream.
+  // enters the image linearly, so it can wait), their rays traced together (RayStream).
   void trace_many(const CameraSample* samples, size_t count, Rgb* aovs, RayCounts& counts) const override;
 
  private:

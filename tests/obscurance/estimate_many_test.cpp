@@ -1,10 +1,11 @@
 // estimate_many (the rays of many points traced as Embree streams) against estimate (one point,
 // single rays): the same estimates for every sampler, falloff, colour bleeding, non-diffuse
 // material (mirrors, glass, mixed), and ray counts below, at and above what one stream holds.
-// Embree's stream and single-ray triangle tests may place a hit a float ULP or two apart, so W
-// may differ by a few ULPs (kUlps below); any logic difference (another sample, a lost ray, a
-// wrong weight) moves W by orders of magnitude more. Ray counts must match exactly, and a
-// second call must reproduce the first bit for bit.
+// Scenes above RayScene::kPacketStreamTriangles trace the stream ray by ray: bit for bit equal.
+// Tiny ones use Embree's packet streams, whose triangle tests may place a hit a float ULP or two
+// from the single-ray one, so W may differ by a few ULPs (kUlps below); any logic difference
+// (another sample, a lost ray, a wrong weight) moves W by orders of magnitude more. Ray counts
+// must match exactly, and a second call must reproduce the first bit for bit.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -73,6 +74,7 @@ TEST_P(EstimateMany, EqualsEstimate) {
   const ObscuranceEstimator est(rs, *falloff, *sampler, dmax, c.color_bleeding, Rgb(0.4f, 0.5f, 0.6f));
   const std::vector<ObscuranceQuery> points = surface_points(rs, c.rays > 1000 ? 8 : 300);
   ASSERT_GT(points.size(), 4u);
+  const float tolerance = scene.triangle_count() <= RayScene::kPacketStreamTriangles ? kUlps : 0.0f;
   std::vector<ObscuranceEstimate> many(points.size());
   ObscuranceScratch scratch;
   est.estimate_many(points.data(), points.size(), Dim::Obscurance, many.data(), scratch);
@@ -82,7 +84,7 @@ TEST_P(EstimateMany, EqualsEstimate) {
     const ObscuranceQuery& q = points[i];
     const ObscuranceEstimate one = est.estimate(q.p, q.ng, q.ns, q.element, Dim::Obscurance);
     // The variance is of one ray's value: up to 1, its error like W's times the ray count.
-    const bool same = close(one.w, many[i].w, kUlps) && close(one.variance, many[i].variance, kUlps * c.rays) &&
+    const bool same = close(one.w, many[i].w, tolerance) && close(one.variance, many[i].variance, tolerance * c.rays) &&
                       one.rays == many[i].rays && one.traced == many[i].traced;
     if (!same && ++differing <= 3)
       ADD_FAILURE() << "point " << i << ": estimate " << one.w.r << " " << one.w.g << " " << one.w.b << " ("
