@@ -38,7 +38,7 @@ struct StudyOptions {
   bool progress = false;
 };
 
-struct SparseOptions {
+struct StudySparseOptions {
   std::string scene, out = "study-sparse", resolution = "320x240", sampler = "halton";
   uint32_t rays = 64;
   SparseSettings sparse;
@@ -60,7 +60,7 @@ void parse_resolution(const std::string& text, uint32_t& width, uint32_t& height
 
 // Sparse against dense obscurances of the same view: pixels and rays saved, time, and the error
 // the sparse pass reports next to the error it actually has.
-int run_sparse(const SparseOptions& o) {
+int run_sparse(const StudySparseOptions& o) {
   uint32_t width = 0, height = 0;
   parse_resolution(o.resolution, width, height);
   if (o.rays == 0) throw InputError("", "--obs-rays", "must be at least 1");
@@ -70,49 +70,50 @@ int run_sparse(const SparseOptions& o) {
   if (o.rho) obscurance.rho = *o.rho;
   if (o.color_bleeding) obscurance.color_bleeding = *o.color_bleeding == "on";
   validate(obscurance);
-  SparseSettings settings = o.sparse;
-  settings.seed = o.seed ? *o.seed : loaded.render.seed;
-  settings.threads = o.threads ? *o.threads : loaded.render.threads;
-  EmbreeDevice device(settings.threads);
+  const SparseSettings& settings = o.sparse;
+  const uint64_t seed = o.seed ? *o.seed : loaded.render.seed;
+  const uint32_t threads = o.threads ? *o.threads : loaded.render.threads;
+  EmbreeDevice device(threads);
   const RayScene scene(device, loaded.scene);
   const float dmax = obscurance.dmax ? *obscurance.dmax : default_dmax(scene.bounds());
   const auto falloff = make_falloff(obscurance.rho);
-  const auto sampler = make_sampler(o.sampler, o.rays, settings.seed);
+  const auto sampler = make_sampler(o.sampler, o.rays, seed);
   const ObscuranceEstimator estimator(scene, *falloff, *sampler, dmax, obscurance.color_bleeding,
                                       resolve_ambient(loaded.scene, obscurance).average_reflectivity);
   const std::vector<PrimaryHit> hits = primary_hits(scene, loaded.camera, width, height);
   Progress progress;
   cancel_on_interrupt(progress);
-  SparseResult sparse;
+  SparseGridResult sparse;
   const auto t0 = std::chrono::steady_clock::now();
   {
     ProgressBar bar(progress, "sparse", o.progress);
-    sparse = sparse_obscurance(hits, width, height, estimator, Dim::Obscurance, settings, &progress);
+    sparse = sparse_obscurance(hits, width, height, estimator, Dim::Obscurance, settings, seed, threads, &progress);
   }
   const auto t1 = std::chrono::steady_clock::now();
   // The dense image: every pixel estimated, with the same element keys.
   SparseSettings dense_settings = settings;
   dense_settings.spacing = 1;  // every cell a single pixel: everything estimated
   dense_settings.validation = 0;
-  SparseResult dense;
+  SparseGridResult dense;
   {
     Progress dense_progress;
     cancel_on_interrupt(dense_progress);
     ProgressBar bar(dense_progress, "dense", o.progress);
-    dense = sparse_obscurance(hits, width, height, estimator, Dim::Obscurance, dense_settings, &dense_progress);
+    dense = sparse_obscurance(hits, width, height, estimator, Dim::Obscurance, dense_settings, seed, threads,
+                              &dense_progress);
   }
   const auto t2 = std::chrono::steady_clock::now();
   double sum = 0, worst = 0;
   uint64_t hit_pixels = 0;
   for (size_t i = 0; i < hits.size(); ++i) {
     hit_pixels += hits[i].valid;
-    if (sparse.kind[i] != 2) continue;
+    if (sparse.kind[i] != kSparseInterpolated) continue;
     const Rgb d = sparse.w[i] - dense.w[i];
     const double e2 = (double(d.r) * d.r + double(d.g) * d.g + double(d.b) * d.b) / 3;
     sum += e2;
     worst = std::max(worst, std::sqrt(e2));
   }
-  const double actual = sparse.interpolated ? std::sqrt(sum / sparse.interpolated) : 0.0;
+  const double actual = sparse.stats.interpolated ? std::sqrt(sum / sparse.stats.interpolated) : 0.0;
   const double ts = std::chrono::duration<double>(t1 - t0).count(), td = std::chrono::duration<double>(t2 - t1).count();
   const std::filesystem::path out(o.out);
   std::filesystem::create_directories(out);
@@ -126,13 +127,13 @@ int run_sparse(const SparseOptions& o) {
   write_png((out / "dense.png").string(), img, "dense");
   std::printf("%s %ux%u, %u %s rays per estimate\n", loaded.scene.source.c_str(), width, height, o.rays, o.sampler.c_str());
   std::printf("sparse: estimated %llu of %llu hit pixels (%.1f %%) + %u validation, interpolated %llu; %.3f s, %.2fM rays\n",
-              static_cast<unsigned long long>(sparse.estimated), static_cast<unsigned long long>(hit_pixels),
-              100.0 * sparse.estimated / hit_pixels, sparse.validation,
-              static_cast<unsigned long long>(sparse.interpolated), ts, sparse.rays / 1e6);
-  std::printf("dense:  %.3f s, %.2fM rays (sparse took %.1f %% of the time)\n", td, dense.rays / 1e6, 100 * ts / td);
+              static_cast<unsigned long long>(sparse.stats.estimated), static_cast<unsigned long long>(hit_pixels),
+              100.0 * sparse.stats.estimated / hit_pixels, sparse.stats.validation,
+              static_cast<unsigned long long>(sparse.stats.interpolated), ts, sparse.stats.rays / 1e6);
+  std::printf("dense:  %.3f s, %.2fM rays (sparse took %.1f %% of the time)\n", td, dense.stats.rays / 1e6, 100 * ts / td);
   std::printf("interpolated pixels against dense: RMSE reported %.4f +- %.4f (from the validation pixels), "
               "actual %.4f, worst pixel %.4f\nwrote %s\n",
-              sparse.rmse, sparse.rmse_stderr, actual, worst, (out / "sparse.exr").c_str());
+              sparse.stats.rmse, sparse.stats.rmse_stderr, actual, worst, (out / "sparse.exr").c_str());
   return 0;
 }
 
@@ -277,7 +278,7 @@ int run_study(const StudyOptions& o) {
 
 Command add_study_command(CLI::App& app) {
   auto o = std::make_shared<StudyOptions>();
-  auto so = std::make_shared<SparseOptions>();
+  auto so = std::make_shared<StudySparseOptions>();
   CLI::App* study = app.add_subcommand("study", "Experiments over the estimator (sections 4.5, 8.3.1)");
   study->require_subcommand(1);
   CLI::App* c = study->add_subcommand("samplers", "MSE against time of every hemisphere sampler (fig. 4.5-4.8)");

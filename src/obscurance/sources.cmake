@@ -5,4 +5,5 @@ list(APPEND OBSCURA_SOURCES
   src/obscurance/falloff.cpp
   src/obscurance/inner_obscurance.cpp
   src/obscurance/nondiffuse.cpp
+  src/obscurance/sparse_grid.cpp
 )

@@ -16,7 +16,7 @@ struct PrimaryHit {
   bool valid = false;  // false where the ray meets nothing
 };
 
-// Row-major, width * height entries.
+// Row-major, width * height entries; rows traced in parallel on the calling task arena.
 std::vector<PrimaryHit> primary_hits(const RayScene& scene, const Camera& camera, uint32_t width, uint32_t height);
 
 }  // namespace obscura

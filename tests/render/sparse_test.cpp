@@ -42,15 +42,15 @@ struct SparseCornell : ::testing::Test {
 TEST_F(SparseCornell, StaysWithinItsReportedError) {
   SparseSettings s;
   s.validation = 400;
-  const SparseResult r = sparse_obscurance(hits, kW, kH, estimator, Dim::Obscurance, s, nullptr);
-  ASSERT_EQ(r.validation, 400u);
+  const SparseGridResult r = sparse_obscurance(hits, kW, kH, estimator, Dim::Obscurance, s, 0, 0, nullptr);
+  ASSERT_EQ(r.stats.validation, 400u);
   double sum = 0;
   uint64_t n = 0, hit_pixels = 0;
   for (size_t i = 0; i < hits.size(); ++i) {
     if (!hits[i].valid) continue;
     ++hit_pixels;
     const ObscuranceEstimate dense = estimator.estimate(hits[i].p, hits[i].ng, hits[i].ns, i, Dim::Obscurance);
-    if (r.kind[i] == 2) {
+    if (r.kind[i] == kSparseInterpolated) {
       const Rgb d = r.w[i] - dense.w;
       sum += (double(d.r) * d.r + double(d.g) * d.g + double(d.b) * d.b) / 3, ++n;
     } else {
@@ -60,35 +60,33 @@ TEST_F(SparseCornell, StaysWithinItsReportedError) {
   const double actual = std::sqrt(sum / n);
   std::printf("estimated %llu of %llu hit pixels (+%u validation), interpolated %llu; RMSE reported %.4f +- %.4f, "
               "actual %.4f\n",
-              static_cast<unsigned long long>(r.estimated), static_cast<unsigned long long>(hit_pixels), r.validation,
-              static_cast<unsigned long long>(r.interpolated), r.rmse, r.rmse_stderr, actual);
-  EXPECT_EQ(n, r.interpolated);
-  EXPECT_NEAR(actual, r.rmse, 4 * r.rmse_stderr);
-  EXPECT_LT(r.rmse_stderr, 0.2 * r.rmse) << "the test must be able to fail";
-  EXPECT_LT(r.estimated + r.validation, hit_pixels / 2) << "sparse should estimate well under half the pixels";
+              static_cast<unsigned long long>(r.stats.estimated), static_cast<unsigned long long>(hit_pixels), r.stats.validation,
+              static_cast<unsigned long long>(r.stats.interpolated), r.stats.rmse, r.stats.rmse_stderr, actual);
+  EXPECT_EQ(n, r.stats.interpolated);
+  EXPECT_NEAR(actual, r.stats.rmse, 4 * r.stats.rmse_stderr);
+  EXPECT_LT(r.stats.rmse_stderr, 0.2 * r.stats.rmse) << "the test must be able to fail";
+  EXPECT_LT(r.stats.estimated + r.stats.validation, hit_pixels / 2) << "sparse should estimate well under half the pixels";
 }
 
 TEST_F(SparseCornell, DeterministicOnAnyThreadCount) {
-  SparseSettings one, two;
-  one.threads = 1;
-  two.threads = 2;
-  const SparseResult a = sparse_obscurance(hits, kW, kH, estimator, Dim::Obscurance, one, nullptr);
-  const SparseResult b = sparse_obscurance(hits, kW, kH, estimator, Dim::Obscurance, two, nullptr);
+  const SparseSettings s;
+  const SparseGridResult a = sparse_obscurance(hits, kW, kH, estimator, Dim::Obscurance, s, 0, 1, nullptr);
+  const SparseGridResult b = sparse_obscurance(hits, kW, kH, estimator, Dim::Obscurance, s, 0, 2, nullptr);
   EXPECT_EQ(a.kind, b.kind);
   for (size_t i = 0; i < a.w.size(); ++i) ASSERT_EQ(a.w[i].r, b.w[i].r);
-  EXPECT_EQ(a.rmse, b.rmse);
+  EXPECT_EQ(a.stats.rmse, b.stats.rmse);
 }
 
 TEST_F(SparseCornell, TighterTolerancesEstimateMorePixels) {
   SparseSettings loose, tight;
   tight.value_tolerance = 0.02f;
   tight.normal_tolerance = 0.005f;
-  const SparseResult a = sparse_obscurance(hits, kW, kH, estimator, Dim::Obscurance, loose, nullptr);
-  const SparseResult b = sparse_obscurance(hits, kW, kH, estimator, Dim::Obscurance, tight, nullptr);
-  EXPECT_GT(b.estimated, a.estimated);
+  const SparseGridResult a = sparse_obscurance(hits, kW, kH, estimator, Dim::Obscurance, loose, 0, 0, nullptr);
+  const SparseGridResult b = sparse_obscurance(hits, kW, kH, estimator, Dim::Obscurance, tight, 0, 0, nullptr);
+  EXPECT_GT(b.stats.estimated, a.stats.estimated);
   SparseSettings bad;
   bad.spacing = 6;
-  EXPECT_THROW(sparse_obscurance(hits, kW, kH, estimator, Dim::Obscurance, bad, nullptr), InputError);
+  EXPECT_THROW(sparse_obscurance(hits, kW, kH, estimator, Dim::Obscurance, bad, 0, 0, nullptr), InputError);
 }
 
 }  // namespace
