@@ -9,6 +9,7 @@
 #include "cli/format.h"
 #include "cli/progress_bar.h"
 #include "cli/scene_setup.h"
+#include "cli/sparse_options.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/json_values.h"
@@ -35,6 +36,7 @@ struct RenderOptions {
   std::string png_aov = "final";
   bool progress = false;
   EstimatorOptions estimator;
+  SparseOptions sparse;
 };
 
 int run_render(const RenderOptions& o) {
@@ -55,6 +57,9 @@ int run_render(const RenderOptions& o) {
   if (o.max_rays) obscurance.max_rays = *o.max_rays;
   if (obscurance.target_error && render.integrator != "obscurance")
     throw InputError("", "--adaptive", "adaptive sampling is for the obscurance integrator, not " + render.integrator);
+  o.sparse.apply(obscurance.sparse);
+  if (obscurance.sparse && render.integrator != "obscurance")
+    throw InputError("", "--sparse", "sparse sampling is for the obscurance integrator, not " + render.integrator);
   validate(render);
   validate(obscurance);
   std::vector<std::string> outputs = o.outputs.empty() ? std::vector<std::string>{"render.png"} : o.outputs;
@@ -107,6 +112,29 @@ int run_render(const RenderOptions& o) {
                  a["p90_rays"].get<uint32_t>(), a["p99_rays"].get<uint32_t>(), a["max_rays"].get<uint32_t>(),
                  obscurance.max_rays / obscurance.rays * obscurance.rays);
   }
+  nlohmann::json sparse_json;
+  if (result.sparse) {
+    // What the dense render would cast: the render pass's own obscurance rays (the cache pass's
+    // stand for samples that then look the cache up), plus obs-rays for every first-hit W that
+    // came from the cache (an upper bound: the estimator skips directions below the surface).
+    const SparseStats& sp = *result.sparse;
+    const uint64_t dense_rays = result.rays.obscurance - sp.rays + result.rays.sparse_lookups * obscurance.rays;
+    sparse_json = sp.to_json();
+    sparse_json["seconds"] = result.sparse_seconds;
+    sparse_json["lookups"] = result.rays.sparse_lookups;
+    sparse_json["obscurance_rays"] = result.rays.obscurance;
+    sparse_json["dense_obscurance_rays"] = dense_rays;
+    sparse_json["settings"] = to_json(*obscurance.sparse);
+    std::fprintf(stderr,
+                 "obscura: sparse: %s of %s hit pixels estimated (+%u validation), %s interpolated; %s first-hit W "
+                 "from the cache; obscurance rays %s against %s dense (%.1f %%), cache pass %.3f s; interpolation "
+                 "RMSE %.4f +- %.4f (obscurance AOV, interpolated pixels)\n",
+                 format_count(sp.estimated).c_str(), format_count(sp.points).c_str(), sp.validation,
+                 format_count(sp.interpolated).c_str(), format_count(result.rays.sparse_lookups).c_str(),
+                 format_count(result.rays.obscurance).c_str(), format_count(dense_rays).c_str(),
+                 dense_rays ? 100.0 * result.rays.obscurance / dense_rays : 0.0, result.sparse_seconds, sp.rmse,
+                 sp.rmse_stderr);
+  }
   if (result.dropped_samples)
     std::fprintf(stderr, "obscura: warning: %llu samples were NaN or infinite and were left out\n",
                  static_cast<unsigned long long>(result.dropped_samples));
@@ -129,6 +157,7 @@ int run_render(const RenderOptions& o) {
         {"settings", {{"render", to_json(render)}, {"obscurance", to_json(obscurance)}}}};
     if (result.lightshot) stats["lightshot"] = to_json(*result.lightshot);
     if (obscurance.target_error) stats["adaptive"] = result.rays.adaptive_json(obscurance.rays);
+    if (result.sparse) stats["sparse"] = sparse_json;
     write_file_atomically(o.stats_json, stats.dump(2) + "\n");
   }
   return 0;
@@ -163,6 +192,7 @@ Command add_render_command(CLI::App& app) {
   adaptive->needs(target);
   target->needs(adaptive);
   max_rays->needs(adaptive);
+  o->sparse.add_to(*c, "pixels");
   o->estimator.add_to(*c);
   return [o] { return run_render(*o); };
 }

@@ -8,5 +8,6 @@ set(OBSCURA_CLI_SOURCES
   src/cli/progress_bar.cpp
   src/cli/render_command.cpp
   src/cli/scene_setup.cpp
+  src/cli/sparse_options.cpp
   src/cli/study_command.cpp
 )

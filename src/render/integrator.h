@@ -14,6 +14,8 @@
 
 namespace obscura {
 
+class PixelObscuranceCache;
+
 // Everything an integrator needs, resolved once per render (dmax and the ambient term included).
 struct IntegratorInputs {
   const RayScene& scene;
@@ -24,6 +26,7 @@ struct IntegratorInputs {
   Rgb average_reflectivity;    // Rave, computed or given
   Rgb ambient_intensity;       // IA, computed or given
   const std::vector<VirtualPointLight>* vpls = nullptr;  // --expand-direct (4.4), else null
+  const PixelObscuranceCache* sparse = nullptr;           // --sparse (8.3.1): first-hit W per pixel, else null
 };
 
 // One camera ray: the pixel and sample index seed every decision along its path.

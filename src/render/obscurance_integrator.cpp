@@ -5,12 +5,18 @@
 
 #include "geometry/dielectric.h"
 #include "obscurance/inner_obscurance.h"
+#include "render/pixel_obscurance_cache.h"
 #include "sampling/hash.h"
 
 namespace obscura {
 
 namespace {
 enum Aov { kFinal, kObscurance, kDiffuse, kDirect, kIndirect, kSpecular, kAovCount };
+
+// The sampler element of a hit's obscurance rays: one per pixel sample, bounce and side.
+uint64_t obscurance_element(uint64_t pixel, uint32_t sample, uint32_t depth, int side) {
+  return hash_combine(hash_combine(pixel, sample), depth * 2 + side);
+}
 }
 
 ObscuranceIntegrator::ObscuranceIntegrator(const IntegratorInputs& inputs)
@@ -52,6 +58,19 @@ struct ObscuranceIntegrator::Batch {
   std::vector<ObscuranceEstimate> estimates;
   ObscuranceScratch scratch;
 };
+
+std::optional<ObscuranceEstimate> ObscuranceIntegrator::first_hit_obscurance(const Ray& camera_ray, uint64_t pixel,
+                                                                           uint32_t sample, SurfacePoint* hit) const {
+  // The conditions under which trace() estimates W at depth 0, side 0.
+  Hit h;
+  if (!in_.scene.intersect(camera_ray, &h)) return std::nullopt;
+  const SurfacePoint sp = in_.scene.surface(camera_ray, h);
+  const Material& m = in_.scene.material(sp.material);
+  if ((!m.two_sided && !sp.front_face) || (m.tint(sp.uv) * m.diffuse).is_black()) return std::nullopt;
+  *hit = sp;
+  return estimator_->estimate(sp.position, sp.geometric_normal, sp.shading_normal,
+                              obscurance_element(pixel, sample, 0, 0), Dim::Obscurance);
+}
 
 void ObscuranceIntegrator::trace(const Ray& camera_ray, uint64_t pixel, uint32_t sample, Rgb* aovs,
                                  RayCounts& counts) const {
@@ -116,7 +135,7 @@ void ObscuranceIntegrator::trace_path(const CameraSample& cs, uint32_t index, Rg
       if (r.is_black()) continue;
       const Vec3 ng = side == 0 ? sp.geometric_normal : -sp.geometric_normal;
       const Vec3 ns = side == 0 ? sp.shading_normal : -sp.shading_normal;
-      const uint64_t element = hash_combine(hash_combine(pixel, sample), depth * 2 + side);
+      const uint64_t element = obscurance_element(pixel, sample, depth, side);
       if (side == 1 && m.has_inner_obscurance()) {
         // A solid translucent material (6.2.3): no direct light, the inner obscurance of eq. 6.1.
         const InnerObscuranceEstimate g =
@@ -130,9 +149,15 @@ void ObscuranceIntegrator::trace_path(const CameraSample& cs, uint32_t index, Rg
       const Vec2 u_light = pixel_sampler_->get_2d(pixel, sample, dim + Dim::LightPoint);
       const float u_select = pixel_sampler_->get_1d(pixel, sample, dim + Dim::LightSelect);
       const Rgb direct = in_.lights.direct_lambert(sp.position, ng, ns, r, u_select, u_light, false, 1.0f, counts);
-      // Indirect light R(P) IA W(P): W now when adaptive, else once the batch's paths are done.
+      // Indirect light R(P) IA W(P): W now when cached (--sparse) or adaptive, else once the
+      // batch's paths are done.
       Rgb indirect(0.0f);
-      if (adaptive_) {
+      Rgb cached;
+      if (primary && side == 0 && in_.sparse && in_.sparse->lookup(pixel, sp, &cached)) {
+        ++counts.sparse_lookups;  // W from the sparse cache: no rays
+        indirect = r * in_.ambient_intensity * cached;
+        aovs[kObscurance] += cached;
+      } else if (adaptive_) {
         const ObscuranceEstimate w = adaptive_->estimate(sp.position, ng, ns, element, Dim::Obscurance,
                                                          *in_.obscurance.target_error, in_.obscurance.max_rays);
         counts.record_batches(w.rays / adaptive_->batch_rays());

@@ -14,6 +14,7 @@ struct RayCounts {
   uint64_t obscurance = 0;  // dmax-limited obscurance / AO rays
   uint64_t specular = 0;    // mirror and glass continuation rays (obscurance integrator)
   uint64_t bounce = 0;      // path-tracer continuation rays
+  uint64_t sparse_lookups = 0;  // first-hit W taken from the sparse cache (--sparse), no rays traced
   // Adaptive obscurances: how many estimates used k batches (k = 1 .. 63; index 64: 64 or more),
   // and the most batches any estimate used. All zero without adaptive sampling.
   static constexpr uint32_t kBatchBins = 65;
@@ -33,6 +34,7 @@ struct RayCounts {
     obscurance += o.obscurance;
     specular += o.specular;
     bounce += o.bounce;
+    sparse_lookups += o.sparse_lookups;
     for (uint32_t k = 0; k < kBatchBins; ++k) adaptive_batches[k] += o.adaptive_batches[k];
     if (o.adaptive_max_batches > adaptive_max_batches) adaptive_max_batches = o.adaptive_max_batches;
     adaptive_batch_sum += o.adaptive_batch_sum;

@@ -11,7 +11,11 @@
 #include "core/error.h"
 #include "render/integrator.h"
 #include "render/light_set.h"
+#include "render/obscurance_integrator.h"
 #include "render/pinhole_camera.h"
+#include "render/pixel_obscurance_cache.h"
+#include "render/primary_hits.h"
+#include "render/sparse_obscurance.h"
 #include "sampling/hash.h"
 #include "sampling/sampler.h"
 
@@ -66,7 +70,7 @@ RenderResult render_image(const RayScene& scene, const Camera& camera, const Ren
   const AmbientTerm ambient = resolve_ambient(scene, obscurance, render.seed, &result.lightshot);
   result.average_reflectivity = ambient.average_reflectivity;
   result.ambient_intensity = ambient.ambient_intensity;
-  const IntegratorInputs inputs{scene,
+  IntegratorInputs inputs{scene,
                                 lights,
                                 render,
                                 obscurance,
@@ -74,14 +78,41 @@ RenderResult render_image(const RayScene& scene, const Camera& camera, const Ren
                                 ambient.average_reflectivity,
                                 ambient.ambient_intensity,
                                 obscurance.expand_direct && result.lightshot ? &result.lightshot->vpls : nullptr};
-  const auto integrator = make_integrator(render.integrator, inputs);
   const auto pixel_sampler = make_sampler(render.sampler, render.spp, render.seed);
   const PinholeCamera pinhole(camera, render.width, render.height);
+  auto camera_ray = [&](uint64_t pixel, uint32_t s) {
+    const Vec2 jitter = pixel_sampler->get_2d(pixel, s, Dim::PixelFilter);
+    return pinhole.generate(uint32_t(pixel % render.width) + jitter.x, uint32_t(pixel / render.width) + jitter.y);
+  };
+  tbb::task_arena arena(render.threads > 0 ? static_cast<int>(render.threads) : tbb::task_arena::automatic);
+  std::optional<PixelObscuranceCache> cache;
+  if (obscurance.sparse) {
+    if (render.integrator != "obscurance")
+      throw InputError("", "--sparse", "sparse sampling is for the obscurance integrator, not " + render.integrator);
+    const auto cache_start = std::chrono::steady_clock::now();
+    const ObscuranceIntegrator dense(inputs);  // the integrator's own estimates, before the cache exists
+    const FirstHitObscurance first_hit = [&](uint64_t pixel, uint32_t s, SurfacePoint* hit) {
+      return dense.first_hit_obscurance(camera_ray(pixel, s), pixel, s, hit);
+    };
+    std::vector<PrimaryHit> centres;
+    arena.execute([&] { centres = primary_hits(scene, camera, render.width, render.height); });
+    cache = build_pixel_obscurance_cache(sparse_points(centres), render.width, render.height, render.spp, inputs.dmax,
+                                         *obscurance.sparse, render.seed, render.threads, first_hit, progress);
+    inputs.sparse = &*cache;
+    result.sparse = cache->stats;
+    result.sparse_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - cache_start).count();
+    if (progress) progress->done = 0;
+  }
+  const auto integrator = make_integrator(render.integrator, inputs);
 
   result.image = Image(static_cast<int>(render.width), static_cast<int>(render.height));
   const std::vector<std::string> aov_names = integrator->aov_names();
   for (const std::string& name : aov_names) result.image.add_layer(name);
   const size_t aov_count = aov_names.size();
+  if (cache) {  // after the integrator's AOVs: which pixels the sparse pass estimated (1, 3) or interpolated (2)
+    ImageLayer& kind = result.image.add_layer("sparse");
+    for (size_t i = 0; i < kind.pixels.size(); ++i) kind.pixels[i] = Rgb(float(cache->kind[i]));
+  }
 
   const uint32_t tiles_x = (render.width + kTileSize - 1) / kTileSize;
   const uint32_t tiles_y = (render.height + kTileSize - 1) / kTileSize;
@@ -127,8 +158,7 @@ RenderResult render_image(const RayScene& scene, const Camera& camera, const Ren
       const uint32_t x = x0 + local % tile_width, y = y0 + local / tile_width;
       const uint64_t pixel = uint64_t(y) * render.width + x;
       for (uint32_t s = 0; s < render.spp; ++s) {
-        const Vec2 jitter = pixel_sampler->get_2d(pixel, s, Dim::PixelFilter);
-        batch.push_back({pinhole.generate(x + jitter.x, y + jitter.y), pixel, s});
+        batch.push_back({camera_ray(pixel, s), pixel, s});
         batch_pixel.push_back(local);
         if (batch.size() == kBatchSamples) {
           if (progress && progress->cancel.load(std::memory_order_relaxed)) return;
@@ -153,7 +183,6 @@ RenderResult render_image(const RayScene& scene, const Camera& camera, const Ren
     dropped += tile_dropped;
   };
 
-  tbb::task_arena arena(render.threads > 0 ? static_cast<int>(render.threads) : tbb::task_arena::automatic);
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<uint32_t>(0, tiles_x * tiles_y, 1), [&](const tbb::blocked_range<uint32_t>& r) {
       for (uint32_t t = r.begin(); t != r.end(); ++t) render_tile(t);
@@ -161,6 +190,11 @@ RenderResult render_image(const RayScene& scene, const Camera& camera, const Ren
   });
   if (progress && progress->cancel) throw Cancelled();
   result.rays = total_rays;
+  if (result.sparse) {  // the cache pass: its obscurance rays, its centre rays and its pixels' sample rays
+    result.rays.obscurance += result.sparse->rays;
+    result.rays.camera += uint64_t(render.width) * render.height +
+                          uint64_t(render.spp) * (result.sparse->estimated + result.sparse->validation);
+  }
   result.dropped_samples = dropped;
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;

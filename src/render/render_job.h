@@ -22,6 +22,9 @@ struct RenderResult {
   uint64_t dropped_samples = 0;  // samples whose value was NaN or infinite, left out of the average
   Rgb average_reflectivity, ambient_intensity;  // the ambient term used
   std::optional<LightShotAmbient> lightshot;    // when light shooting ran (--ambient lightshot, --expand-direct)
+  // --sparse: the cache pass (its rays are also in `rays.obscurance`) and its measured error.
+  std::optional<SparseStats> sparse;
+  double sparse_seconds = 0;  // of `seconds`, the cache pass
 };
 
 // dmax used when the user gives none: 0.4 of the scene's largest extent (the dissertation finds a
@@ -37,7 +40,8 @@ AmbientTerm resolve_ambient(const RayScene& scene, const ObscuranceSettings& set
                             std::optional<LightShotAmbient>* shot);
 
 // Renders `scene` from `camera`. `progress` may be null; if its cancel flag is set the job stops
-// and throws Cancelled.
+// and throws Cancelled. With obscurance.sparse a cache pass over the pixel-centre hits comes
+// first (render/pixel_obscurance_cache.h); InputError unless the integrator is "obscurance".
 RenderResult render_image(const RayScene& scene, const Camera& camera, const RenderSettings& render,
                           const ObscuranceSettings& obscurance, Progress* progress);
 

@@ -40,7 +40,8 @@ Rgb get_rgb(const nlohmann::json& j, const std::string& key, const std::string& 
 void read_settings(const nlohmann::json& j, const std::string& path, const std::string& file, ObscuranceSettings& s) {
   check_known_keys(j, path,
                    {"rays", "dmax", "rho", "color_bleeding", "average_reflectivity", "ambient_intensity", "nondiffuse",
-                    "translucent_occluder", "ambient", "lightshot_paths", "expand_direct", "vpls", "target_error", "max_rays"},
+                    "translucent_occluder", "ambient", "lightshot_paths", "expand_direct", "vpls", "target_error", "max_rays",
+                    "sparse"},
                    file);
   if (j.contains("rays")) s.rays = get<uint32_t>(j, "rays", path, file);
   if (j.contains("dmax")) s.dmax = get<float>(j, "dmax", path, file);
@@ -56,6 +57,11 @@ void read_settings(const nlohmann::json& j, const std::string& path, const std::
   if (j.contains("vpls")) s.vpls = get<uint32_t>(j, "vpls", path, file);
   if (j.contains("target_error")) s.target_error = get<float>(j, "target_error", path, file);
   if (j.contains("max_rays")) s.max_rays = get<uint32_t>(j, "max_rays", path, file);
+  if (j.contains("sparse")) {
+    // true: the default tolerances; false: dense; an object: the tolerances it gives.
+    if (j.at("sparse").is_boolean()) s.sparse = j.at("sparse").get<bool>() ? std::optional<SparseSettings>(SparseSettings{}) : std::nullopt;
+    else read_settings(j.at("sparse"), path + "/sparse", file, s.sparse.emplace());
+  }
 }
 
 void read_settings(const nlohmann::json& j, const std::string& path, const std::string& file, RenderSettings& s) {
@@ -87,6 +93,7 @@ nlohmann::json to_json(const ObscuranceSettings& s) {
   j["expand_direct"] = s.expand_direct;
   j["vpls"] = s.vpls;
   if (s.target_error) j["target_error"] = *s.target_error, j["max_rays"] = s.max_rays;
+  if (s.sparse) j["sparse"] = to_json(*s.sparse);
   return j;
 }
 
@@ -121,6 +128,9 @@ void validate(const ObscuranceSettings& s) {
     throw InputError("", "max-rays", "must be at least the batch size (--obs-rays, " + std::to_string(s.rays) + ")");
   if (s.target_error && s.max_rays / s.rays > 1u << 20)
     throw InputError("", "max-rays", "at most 2^20 batches per hit");
+  if (s.sparse) validate(*s.sparse);
+  if (s.sparse && s.target_error)
+    throw InputError("", "--sparse", "sparse and adaptive sampling do not combine (the cache holds one fixed-ray W per pixel)");
 }
 
 void validate(const RenderSettings& s) {

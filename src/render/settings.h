@@ -10,6 +10,7 @@
 
 #include "core/rgb.h"
 #include "obscurance/nondiffuse.h"
+#include "obscurance/sparse_grid.h"
 
 namespace obscura {
 
@@ -35,6 +36,9 @@ struct ObscuranceSettings {
   // standard error of W is below target_error, or before max_rays would be passed.
   std::optional<float> target_error;
   uint32_t max_rays = 256;
+  // Sparse sampling (8.3.1, obscurance integrator, not with target_error): first-hit W estimated
+  // on a quadtree of pixels and interpolated between them (render/pixel_obscurance_cache.h).
+  std::optional<SparseSettings> sparse;
 };
 
 struct RenderSettings {

@@ -8,5 +8,6 @@ list(APPEND OBSCURA_SOURCES
   src/render/primary_hits.cpp
   src/render/render_job.cpp
   src/render/settings.cpp
+  src/render/pixel_obscurance_cache.cpp
   src/render/sparse_obscurance.cpp
 )

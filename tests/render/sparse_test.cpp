@@ -91,3 +91,94 @@ TEST_F(SparseCornell, TighterTolerancesEstimateMorePixels) {
 
 }  // namespace
 }  // namespace obscura
+
+namespace obscura {
+namespace {
+
+// `render --sparse` against the dense render of the same seed. Samples that do not take the cached
+// W estimate exactly as the dense render does, and an estimated pixel's cached W is the mean of the
+// dense render's own estimates at the samples that take it, so its obscurance AOV equals the dense
+// one; an interpolated pixel's error is what the validation pixels (a uniform random sample of the
+// interpolated ones) measure. The actual RMSE over the interpolated pixels must lie within 4
+// reported standard errors of the reported RMSE (two-sided false alarm 6e-5 under the normal
+// approximation of the validation mean).
+struct SparseRender : ::testing::Test {
+  // The default 8 spp and 5 obscurance rays per hit.
+  static constexpr uint32_t kW = 200, kH = 150;
+  SparseRender() : scene(*make_builtin_scene("cornell-box")), rs(device, scene) {
+    render.width = kW;
+    render.height = kH;
+  }
+  RenderResult run(bool sparse, uint32_t threads) const {
+    RenderSettings r = render;
+    r.threads = threads;
+    ObscuranceSettings o = obscurance;
+    if (sparse) o.sparse = SparseSettings{};
+    return render_image(rs, *scene.camera, r, o, nullptr);
+  }
+  EmbreeDevice device;
+  Scene scene;
+  RayScene rs;
+  RenderSettings render;
+  ObscuranceSettings obscurance;
+};
+
+double channel_mse(Rgb a, Rgb b) {
+  const Rgb d = a - b;
+  return (double(d.r) * d.r + double(d.g) * d.g + double(d.b) * d.b) / 3;
+}
+
+TEST_F(SparseRender, StaysWithinItsReportedError) {
+  const RenderResult dense = run(false, 2), sparse = run(true, 2);
+  ASSERT_TRUE(sparse.sparse);
+  const SparseStats& st = *sparse.sparse;
+  const ImageLayer* obs_dense = dense.image.find("obscurance");
+  const ImageLayer* obs_sparse = sparse.image.find("obscurance");
+  const ImageLayer* kind = sparse.image.find("sparse");
+  ASSERT_TRUE(obs_dense && obs_sparse && kind);
+  EXPECT_EQ(dense.image.find("sparse"), nullptr);
+  double sum = 0;
+  uint64_t n = 0;
+  for (size_t i = 0; i < kind->pixels.size(); ++i) {
+    const double e2 = channel_mse(obs_sparse->pixels[i], obs_dense->pixels[i]);
+    if (kind->pixels[i].r == float(kSparseInterpolated)) {
+      sum += e2, ++n;
+    } else {
+      ASSERT_LT(std::sqrt(e2), 1e-5) << "pixel " << i << " (kind " << kind->pixels[i].r << ") differs from the dense render";
+    }
+  }
+  const double actual = std::sqrt(sum / n);
+  std::printf("render: estimated %llu of %llu hit pixels (+%u validation), interpolated %llu; obscurance rays %llu "
+              "against %llu dense; RMSE reported %.4f +- %.4f, actual %.4f\n",
+              static_cast<unsigned long long>(st.estimated), static_cast<unsigned long long>(st.points), st.validation,
+              static_cast<unsigned long long>(st.interpolated), static_cast<unsigned long long>(sparse.rays.obscurance),
+              static_cast<unsigned long long>(dense.rays.obscurance), st.rmse, st.rmse_stderr, actual);
+  EXPECT_EQ(n, st.interpolated);
+  EXPECT_NEAR(actual, st.rmse, 4 * st.rmse_stderr);
+  EXPECT_LT(st.rmse_stderr, 0.2 * st.rmse) << "the test must be able to fail";
+  EXPECT_LT(sparse.rays.obscurance, dense.rays.obscurance / 2) << "sparse should cast well under half the rays";
+  EXPECT_GT(sparse.rays.sparse_lookups, 0u);
+}
+
+TEST_F(SparseRender, SameImageOnOneAndTwoThreads) {
+  const RenderResult a = run(true, 1), b = run(true, 2);
+  ASSERT_EQ(a.image.layers.size(), b.image.layers.size());
+  for (size_t l = 0; l < a.image.layers.size(); ++l)
+    for (size_t i = 0; i < a.image.layers[l].pixels.size(); ++i)
+      ASSERT_EQ(a.image.layers[l].pixels[i].g, b.image.layers[l].pixels[i].g) << a.image.layers[l].name << " " << i;
+  EXPECT_EQ(a.sparse->rmse, b.sparse->rmse);
+  EXPECT_EQ(a.rays.obscurance, b.rays.obscurance);
+}
+
+TEST_F(SparseRender, OnlyForTheObscuranceIntegratorWithoutAdaptive) {
+  RenderSettings r = render;
+  r.integrator = "ao";
+  ObscuranceSettings o = obscurance;
+  o.sparse = SparseSettings{};
+  EXPECT_THROW(render_image(rs, *scene.camera, r, o, nullptr), InputError);
+  o.target_error = 0.05f;
+  EXPECT_THROW(render_image(rs, *scene.camera, render, o, nullptr), InputError);
+}
+
+}  // namespace
+}  // namespace obscura
