@@ -26,6 +26,7 @@ nlohmann::json to_json(const BakeSettings& s) {
   nlohmann::json j = {{"target", bake_target_name(s.target)}, {"rays", s.rays}, {"ao", s.ao}};
   if (!s.objects.empty()) j["objects"] = s.objects;
   if (s.target_error) j["adaptive"] = {{"target_error", *s.target_error}, {"max_rays", s.max_rays}};
+  if (s.sparse) j["sparse"] = to_json(*s.sparse);
   if (s.target == BakeTarget::Patch) j["patch_size"] = s.patch_size;
   if (s.target == BakeTarget::Atlas) {
     j["texels_per_unit"] = s.atlas.texels_per_unit;
@@ -52,6 +53,15 @@ void validate(const BakeSettings& s) {
     if (!(*s.target_error > 0) || !std::isfinite(*s.target_error))
       throw InputError("", "--target-error", "must be a positive number");
     if (s.max_rays < s.rays) throw InputError("", "--max-rays", "must be at least --rays (the batch size)");
+  }
+  if (s.sparse) {
+    if (s.target != BakeTarget::Atlas)
+      throw InputError("", "--sparse",
+                       std::string("sparse sampling interpolates over a lightmap's texel grid: use --target atlas (not ") +
+                           bake_target_name(s.target) + ")");
+    if (s.target_error) throw InputError("", "--sparse", "sparse and adaptive sampling do not combine");
+    if (s.ao) throw InputError("", "--sparse", "--ao is not interpolated yet; bake it without --sparse");
+    validate(*s.sparse);
   }
   if (s.atlas.uv_set != "auto" && s.atlas.uv_set != "0" && s.atlas.uv_set != "1")
     throw InputError("", "--uv-set", "use auto, 0 or 1");

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "bake/lightmap_atlas.h"
+#include "obscurance/sparse_grid.h"
 
 namespace obscura {
 
@@ -31,6 +32,9 @@ struct BakeSettings {
   // stop once W's standard error is below target_error, or before max_rays would be passed.
   std::optional<float> target_error;
   uint32_t max_rays = 1024;  // atlas: rays per texel that decide whether it starts inside geometry
+  // Sparse sampling (8.3.1, atlas target only, not with target_error or ao): W estimated on a
+  // quadtree over the lightmap's texels, interpolated within a chart (bake/sparse_atlas_bake.h).
+  std::optional<SparseSettings> sparse;
 };
 
 nlohmann::json to_json(const BakeSettings& s);

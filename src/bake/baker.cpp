@@ -84,7 +84,15 @@ ObscuranceEstimate Baker::estimate_patch(size_t index, uint32_t rays, float* ao)
   return out;
 }
 
-bool Baker::starts_inside(const BakeElement& e, size_t index, uint32_t* rays) const {
+ObscuranceEstimate Baker::estimate_point(size_t index) const {
+  const BakeElement& e = elements_.elements[index];
+  return adaptive_ ? adaptive_->estimate(e.origin, e.geometric_normal, e.normal, index, Dim::Obscurance,
+                                         *bake_.target_error, bake_.max_rays)
+                   : estimator_->estimate(e.origin, e.geometric_normal, e.normal, index, Dim::Obscurance);
+}
+
+bool Baker::starts_inside(size_t index, uint32_t* rays) const {
+  const BakeElement& e = elements_.elements[index];
   // Inside a closed object every direction meets a back face; from open space most meet front
   // faces or nothing. Unlimited distance: the enclosing object may be larger than dmax.
   const uint32_t n = bake_.invalid_probe_rays;
@@ -168,7 +176,7 @@ uint64_t Baker::bake_range(size_t first, size_t last, BakeValues& values, const 
       }
       if (elements_.target == BakeTarget::Atlas) {
         uint32_t probe = 0;
-        values.valid[i] = starts_inside(e, i, &probe) ? 0 : 1;
+        values.valid[i] = starts_inside(i, &probe) ? 0 : 1;
         values.rays[i] += probe;
       }
       rays += values.rays[i];

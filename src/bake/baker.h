@@ -49,11 +49,16 @@ class Baker {
   uint64_t bake_range(size_t first, size_t last, BakeValues& values, const std::atomic<bool>* cancel,
                       bool* stopped) const;
 
+  // Vertex and texel targets: W at element `index` from its one point (the value bake_range gives it).
+  ObscuranceEstimate estimate_point(size_t index) const;
+  // Atlas target: whether texel `index` starts inside geometry (bake_range's validity probe);
+  // adds the probe's rays to `*rays`.
+  bool starts_inside(size_t index, uint32_t* rays) const;
+
  private:
   // W over patch `index` from `rays` origins spread over it; `ao` (when not null) receives the
   // ambient occlusion of the same rays.
   ObscuranceEstimate estimate_patch(size_t index, uint32_t rays, float* ao) const;
-  bool starts_inside(const BakeElement& e, size_t index, uint32_t* rays) const;
 
   const RayScene& scene_;
   const BakeElements& elements_;

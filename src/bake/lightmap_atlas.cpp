@@ -20,8 +20,9 @@ float uv_area(Vec2 a, Vec2 b, Vec2 c) {
   return 0.5f * std::fabs((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x));
 }
 
-// Islands of a mesh's UV set: triangles joined through shared vertex indices.
-uint32_t count_islands(const TriangleMesh& m) {
+// Islands of a mesh's UV set: triangles joined through shared vertex indices. Numbers each
+// triangle's island from `first` (in order of first appearance) and returns the island count.
+uint32_t number_islands(const TriangleMesh& m, uint32_t first, std::vector<uint32_t>& triangle_island) {
   std::vector<uint32_t> parent(m.positions.size());
   std::iota(parent.begin(), parent.end(), 0u);
   const auto find = [&](uint32_t v) {
@@ -33,12 +34,14 @@ uint32_t count_islands(const TriangleMesh& m) {
       const uint32_t a = find(m.indices[i]), b = find(m.indices[i + k]);
       if (a != b) parent[std::max(a, b)] = std::min(a, b);
     }
-  std::vector<uint8_t> root(m.positions.size(), 0);
+  constexpr uint32_t kNone = ~0u;
+  std::vector<uint32_t> island(m.positions.size(), kNone);
   uint32_t islands = 0;
-  for (uint32_t v : m.indices) {
-    const uint32_t r = find(v);
-    islands += root[r] == 0;
-    root[r] = 1;
+  triangle_island.assign(m.triangle_count(), 0);
+  for (size_t i = 0; i < m.indices.size(); ++i) {
+    const uint32_t r = find(m.indices[i]);
+    if (island[r] == kNone) island[r] = islands++;
+    triangle_island[i / 3] = first + island[r];
   }
   return islands;
 }
@@ -49,6 +52,7 @@ LightmapAtlas from_uv_set(const Scene& scene, const AtlasOptions& options, int s
   size_t outside = 0;
   std::string first_outside;
   atlas.corner_uvs.resize(scene.objects.size());
+  atlas.triangle_chart.resize(scene.objects.size());
   for (size_t o = 0; o < scene.objects.size(); ++o) {
     const TriangleMesh& m = scene.objects[o].mesh;
     if (m.triangle_count() == 0) continue;
@@ -67,7 +71,7 @@ LightmapAtlas from_uv_set(const Scene& scene, const AtlasOptions& options, int s
       if (!inside && outside++ == 0)
         first_outside = "object '" + scene.objects[o].name + "' triangle " + std::to_string(t);
     }
-    atlas.chart_count += count_islands(m);
+    atlas.chart_count += number_islands(m, atlas.chart_count, atlas.triangle_chart[o]);
   }
   if (outside > 0)
     warnings.add("triangles with UVs outside [0,1], cut off by the lightmap atlas", first_outside, outside);
@@ -107,8 +111,11 @@ LightmapAtlas generate(const Scene& scene, const AtlasOptions& options, Warnings
   out.width = out.height = r;
   out.texels_per_unit = s;
   out.corner_uvs.resize(scene.objects.size());
-  for (size_t o = 0; o < scene.objects.size(); ++o)
+  out.triangle_chart.resize(scene.objects.size());
+  for (size_t o = 0; o < scene.objects.size(); ++o) {
     out.corner_uvs[o].assign(scene.objects[o].mesh.indices.size(), Vec2(0, 0));
+    out.triangle_chart[o].assign(scene.objects[o].mesh.triangle_count(), 0);
+  }
   for (size_t i = 0; i < charts.size(); ++i) {
     const atlas::Chart& c = charts[i];
     const atlas::ChartPlacement& p = placements[i];
@@ -116,6 +123,7 @@ LightmapAtlas generate(const Scene& scene, const AtlasOptions& options, Warnings
     const double ox = p.x + 0.5 * (p.width - static_cast<double>(c.width) * s);
     const double oy = p.y + 0.5 * (p.height - static_cast<double>(c.height) * s);
     auto& corners = out.corner_uvs[c.object];
+    for (uint32_t t : c.triangles) out.triangle_chart[c.object][t] = static_cast<uint32_t>(i);
     for (size_t t = 0; t < c.triangles.size(); ++t)
       for (int k = 0; k < 3; ++k) {
         const Vec2 w = c.uvs[3 * t + k];

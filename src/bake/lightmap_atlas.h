@@ -27,6 +27,9 @@ struct LightmapAtlas {
   int width = 0, height = 0;
   std::vector<std::vector<Vec2>> corner_uvs;  // [object][3 * triangle + corner]
   uint32_t chart_count = 0;
+  // [object][triangle]: the chart (uv island) it lies in, 0 .. chart_count - 1, so that texels of
+  // different charts, neighbours in the atlas but not on the surface, are told apart.
+  std::vector<std::vector<uint32_t>> triangle_chart;
   float texels_per_unit = 0;  // the density achieved (texels per world unit), for the summary
   bool generated = false;     // charts made here (false: the meshes' own UVs)
 };

@@ -15,4 +15,5 @@ list(APPEND OBSCURA_SOURCES
   src/bake/lightmap_atlas.cpp
   src/bake/lightmap_fill.cpp
   src/bake/lightmap_image.cpp
+  src/bake/sparse_atlas_bake.cpp
 )

@@ -11,11 +11,13 @@
 #include "bake/bake_export.h"
 #include "bake/bake_job.h"
 #include "bake/bake_preview.h"
+#include "bake/sparse_atlas_bake.h"
 #include "cli/commands.h"
 #include "cli/estimator_options.h"
 #include "cli/format.h"
 #include "cli/progress_bar.h"
 #include "cli/scene_setup.h"
+#include "cli/sparse_options.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/json_values.h"
@@ -46,6 +48,7 @@ struct BakeOptions {
   std::optional<uint32_t> max_rays;
   std::optional<uint32_t> threads;
   EstimatorOptions estimator;
+  SparseOptions sparse;
 };
 
 constexpr const char* kBakeSampler = "sobol";
@@ -97,6 +100,7 @@ int run_bake_command(const BakeOptions& o) {
   bake.invalid_probe_rays = o.invalid_probe_rays;
   if (o.adaptive) bake.target_error = *o.target_error;  // CLI11 makes --adaptive need it
   if (o.max_rays) bake.max_rays = *o.max_rays;
+  o.sparse.apply(bake.sparse);
   bake.atlas.padding = o.padding;
   bake.atlas.uv_set = o.uv_set;
   if (o.texels_per_unit && o.resolution)
@@ -111,6 +115,8 @@ int run_bake_command(const BakeOptions& o) {
     throw InputError("", "-o", "nothing to write: give an output (-o bake.glb, .ply, .csv, .exr, .png, .json)");
   check_outputs(o.outputs, bake.target);
   if (o.resume && o.checkpoint.empty()) throw InputError("", "--resume", "needs --checkpoint FILE");
+  if (bake.sparse && !o.checkpoint.empty())
+    throw InputError("", "--checkpoint", "a --sparse bake is one pass over the whole atlas and cannot be checkpointed");
 
   EmbreeDevice device(render.threads);
   const RayScene scene(device, loaded.scene);
@@ -138,9 +144,19 @@ int run_bake_command(const BakeOptions& o) {
   cancel_on_interrupt(progress);
   BakeValues values;
   BakeRunStats stats;
+  SparseStats sparse;
+  std::vector<uint8_t> sparse_kind;  // per element, with --sparse
   try {
     ProgressBar bar(progress, std::string("bake ") + bake_target_name(bake.target), o.progress);
-    stats = run_bake(baker, values, job, &progress);
+    if (bake.sparse) {
+      const SparseBakeResult r =
+          run_sparse_atlas_bake(baker, elements, *bake.sparse, render.seed, render.threads, values, &progress);
+      stats = r.run;
+      sparse = r.sparse;
+      sparse_kind = r.kind;
+    } else {
+      stats = run_bake(baker, values, job, &progress);
+    }
   } catch (const Cancelled&) {
     if (!o.checkpoint.empty())
       std::fprintf(stderr, "obscura: checkpoint saved to %s; add --resume to continue\n", o.checkpoint.c_str());
@@ -156,6 +172,11 @@ int run_bake_command(const BakeOptions& o) {
   // Outputs: meshes and lightmaps are built once, whatever the number of files.
   std::optional<Image> lightmap;
   if (bake.target == BakeTarget::Atlas) lightmap = lightmap_image(elements, values, bake.atlas.padding);
+  if (lightmap && bake.sparse) {  // EXR layer: texels estimated (1, 3) or interpolated (2)
+    ImageLayer& kind = lightmap->add_layer("sparse");
+    for (size_t i = 0; i < elements.texels.size(); ++i)
+      kind.pixels[size_t(elements.texels[i].y) * lightmap->width + elements.texels[i].x] = Rgb(float(sparse_kind[i]));
+  }
   std::optional<std::vector<BakedMesh>> meshes;
   const auto get_meshes = [&]() -> const std::vector<BakedMesh>& {
     if (!meshes) meshes = baked_meshes(loaded.scene, elements, values);
@@ -192,6 +213,21 @@ int run_bake_command(const BakeOptions& o) {
                            {"p90_rays", quantile(0.9)},          {"max_used", quantile(1.0)}};
     std::fprintf(stderr, "obscura: adaptive: target error %g, rays per element: mean %.1f, p10 %u, median %u, p90 %u, max %u\n",
                  *bake.target_error, mean, quantile(0.1), quantile(0.5), quantile(0.9), quantile(1.0));
+  }
+  if (bake.sparse) {
+    // The dense bake casts the probe at every texel and `rays` for W at every usable one (an upper
+    // bound: the estimator skips directions below the surface).
+    const uint64_t dense_rays = uint64_t(elements.elements.size()) * bake.invalid_probe_rays +
+                                uint64_t(elements.elements.size() - elements.unusable) * bake.rays;
+    summary["sparse"] = sparse.to_json();
+    summary["sparse"]["dense_rays"] = dense_rays;
+    std::fprintf(stderr,
+                 "obscura: sparse: %s of %s valid texels estimated (+%u validation), %s interpolated; rays %s against "
+                 "%s dense (%.1f %%); interpolation RMSE %.4f +- %.4f (W, interpolated texels)\n",
+                 format_count(sparse.estimated).c_str(), format_count(sparse.points).c_str(), sparse.validation,
+                 format_count(sparse.interpolated).c_str(), format_count(stats.rays).c_str(),
+                 format_count(dense_rays).c_str(), dense_rays ? 100.0 * stats.rays / dense_rays : 0.0, sparse.rmse,
+                 sparse.rmse_stderr);
   }
   if (lightmap)
     summary["atlas"] = {{"width", elements.atlas.width},
@@ -273,6 +309,7 @@ Command add_bake_command(CLI::App& app) {
   adaptive->needs(target);
   target->needs(adaptive);
   max_rays->needs(adaptive);
+  o->sparse.add_to(*c, "texels");
   c->add_option("--png-depth", o->png_depth, "PNG lightmaps: 8 (sRGB, default) or 16 (linear)");
   c->add_option("--preview", o->preview, "Render the baked result from the scene camera to this PNG");
   c->add_option("--stats-json", o->stats_json, "Write the summary (elements, rays, seconds, Rave, IA, settings)");
