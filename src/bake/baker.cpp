@@ -84,11 +84,23 @@ ObscuranceEstimate Baker::estimate_patch(size_t index, uint32_t rays, float* ao)
   return out;
 }
 
-ObscuranceEstimate Baker::estimate_point(size_t index) const {
-  const BakeElement& e = elements_.elements[index];
-  return adaptive_ ? adaptive_->estimate(e.origin, e.geometric_normal, e.normal, index, Dim::Obscurance,
-                                         *bake_.target_error, bake_.max_rays)
-                   : estimator_->estimate(e.origin, e.geometric_normal, e.normal, index, Dim::Obscurance);
+void Baker::estimate_points(const uint32_t* indices, size_t count, ObscuranceEstimate* out) const {
+  if (adaptive_) {
+    for (size_t k = 0; k < count; ++k) {
+      const BakeElement& e = elements_.elements[indices[k]];
+      out[k] = adaptive_->estimate(e.origin, e.geometric_normal, e.normal, indices[k], Dim::Obscurance,
+                                   *bake_.target_error, bake_.max_rays);
+    }
+    return;
+  }
+  thread_local ObscuranceScratch scratch;
+  thread_local std::vector<ObscuranceQuery> queries;
+  queries.clear();
+  for (size_t k = 0; k < count; ++k) {
+    const BakeElement& e = elements_.elements[indices[k]];
+    queries.push_back({e.origin, e.geometric_normal, e.normal, indices[k]});
+  }
+  estimator_->estimate_many(queries.data(), queries.size(), Dim::Obscurance, out, scratch);
 }
 
 bool Baker::starts_inside(size_t index, uint32_t* rays) const {

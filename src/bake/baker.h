@@ -49,8 +49,9 @@ class Baker {
   uint64_t bake_range(size_t first, size_t last, BakeValues& values, const std::atomic<bool>* cancel,
                       bool* stopped) const;
 
-  // Vertex and texel targets: W at element `index` from its one point (the value bake_range gives it).
-  ObscuranceEstimate estimate_point(size_t index) const;
+  // Vertex and texel targets: W at elements `indices[0 .. count)` from their one point each (the
+  // values bake_range gives them), their rays traced as one stream.
+  void estimate_points(const uint32_t* indices, size_t count, ObscuranceEstimate* out) const;
   // Atlas target: whether texel `index` starts inside geometry (bake_range's validity probe);
   // adds the probe's rays to `*rays`.
   bool starts_inside(size_t index, uint32_t* rays) const;

@@ -48,12 +48,16 @@ SparseBakeResult run_sparse_atlas_bake(const Baker& baker, const BakeElements& e
     points[g] = {e.position, e.geometric_normal, e.normal, elements.atlas.triangle_chart[t.object][t.triangle],
                  values.valid[i] != 0};
   }
-  const SparseEstimate estimate = [&](uint32_t g) {
-    const uint32_t i = element_at[g];
-    const ObscuranceEstimate w = baker.estimate_point(i);
-    values.std_error[i] = w.standard_error();
-    values.rays[i] += w.traced;
-    return SparseSample{w.w, w.traced, 1.0f};
+  const SparseEstimate estimate = [&](const uint32_t* grid_points, size_t count, SparseSample* out) {
+    std::vector<uint32_t> texels(count);
+    std::vector<ObscuranceEstimate> w(count);
+    for (size_t k = 0; k < count; ++k) texels[k] = element_at[grid_points[k]];
+    baker.estimate_points(texels.data(), count, w.data());
+    for (size_t k = 0; k < count; ++k) {
+      values.std_error[texels[k]] = w[k].standard_error();
+      values.rays[texels[k]] += w[k].traced;
+      out[k] = {w[k].w, w[k].traced, 1.0f};
+    }
   };
   const SparseGridResult grid = sparse_grid(points, width, height, baker.dmax(), settings, seed, threads, estimate, progress);
   SparseBakeResult out;

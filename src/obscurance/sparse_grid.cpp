@@ -168,9 +168,11 @@ class Grid {
       tbb::parallel_for(tbb::blocked_range<size_t>(0, indices.size(), 64), [&](const tbb::blocked_range<size_t>& r) {
         if (progress_ && progress_->cancel.load(std::memory_order_relaxed)) return;
         uint64_t local = 0;
+        std::vector<SparseSample> out(r.size());
+        estimate_(indices.data() + r.begin(), r.size(), out.data());
         for (size_t j = r.begin(); j != r.end(); ++j) {
           const uint32_t i = indices[j];
-          const SparseSample e = estimate_(i);
+          const SparseSample& e = out[j - r.begin()];
           result_.w[i] = e.w;
           result_.weight[i] = e.weight;
           result_.kind[i] = kind;

@@ -88,9 +88,10 @@ struct SparseGridResult {
   SparseStats stats;
 };
 
-// Estimates point `index` (row-major, y * width + x). Called from several threads at once; must
-// depend only on the index.
-using SparseEstimate = std::function<SparseSample(uint32_t index)>;
+// Estimates the points `indices[0 .. count)` (row-major, y * width + x) into `out`, one per index:
+// a batch, so that the caller can trace all their rays as one stream (estimate_many). Called from
+// several threads at once with disjoint batches; each estimate must depend only on its index.
+using SparseEstimate = std::function<void(const uint32_t* indices, size_t count, SparseSample* out)>;
 
 // `seed` chooses the validation points, `threads` 0 = all cores. Throws InputError for bad settings
 // or a point count other than width * height, Cancelled on progress->cancel. The result does not

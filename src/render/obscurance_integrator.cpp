@@ -59,17 +59,30 @@ struct ObscuranceIntegrator::Batch {
   ObscuranceScratch scratch;
 };
 
-std::optional<ObscuranceEstimate> ObscuranceIntegrator::first_hit_obscurance(const Ray& camera_ray, uint64_t pixel,
-                                                                           uint32_t sample, SurfacePoint* hit) const {
-  // The conditions under which trace() estimates W at depth 0, side 0.
-  Hit h;
-  if (!in_.scene.intersect(camera_ray, &h)) return std::nullopt;
-  const SurfacePoint sp = in_.scene.surface(camera_ray, h);
-  const Material& m = in_.scene.material(sp.material);
-  if ((!m.two_sided && !sp.front_face) || (m.tint(sp.uv) * m.diffuse).is_black()) return std::nullopt;
-  *hit = sp;
-  return estimator_->estimate(sp.position, sp.geometric_normal, sp.shading_normal,
-                              obscurance_element(pixel, sample, 0, 0), Dim::Obscurance);
+void ObscuranceIntegrator::first_hit_obscurance(const CameraSample* samples, size_t count,
+                                                std::optional<ObscuranceEstimate>* out, SurfacePoint* hits) const {
+  thread_local std::vector<ObscuranceQuery> queries;
+  thread_local std::vector<size_t> sample_of;
+  thread_local std::vector<ObscuranceEstimate> estimates;
+  thread_local ObscuranceScratch scratch;
+  queries.clear();
+  sample_of.clear();
+  for (size_t i = 0; i < count; ++i) {
+    // The conditions under which trace_path() estimates W at depth 0, side 0.
+    out[i].reset();
+    Hit h;
+    if (!in_.scene.intersect(samples[i].ray, &h)) continue;
+    const SurfacePoint sp = in_.scene.surface(samples[i].ray, h);
+    const Material& m = in_.scene.material(sp.material);
+    if ((!m.two_sided && !sp.front_face) || (m.tint(sp.uv) * m.diffuse).is_black()) continue;
+    hits[i] = sp;
+    queries.push_back({sp.position, sp.geometric_normal, sp.shading_normal,
+                       obscurance_element(samples[i].pixel, samples[i].sample, 0, 0)});
+    sample_of.push_back(i);
+  }
+  estimates.resize(queries.size());
+  estimator_->estimate_many(queries.data(), queries.size(), Dim::Obscurance, estimates.data(), scratch);
+  for (size_t q = 0; q < queries.size(); ++q) out[sample_of[q]] = estimates[q];
 }
 
 void ObscuranceIntegrator::trace(const Ray& camera_ray, uint64_t pixel, uint32_t sample, Rgb* aovs,

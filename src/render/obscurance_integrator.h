@@ -22,10 +22,11 @@ class ObscuranceIntegrator final : public Integrator {
   // Follows every path of the batch first, then estimates all their obscurances together (W
   // enters the image linearly, so it can wait), their rays traced together (RayStream).
   void trace_many(const CameraSample* samples, size_t count, Rgb* aovs, RayCounts& counts) const override;
-  // The W that trace() estimates at the first hit of `camera_ray` (front side, same rays), with
-  // that hit in `*hit`; nullopt where it estimates none there. For the sparse cache (--sparse).
-  std::optional<ObscuranceEstimate> first_hit_obscurance(const Ray& camera_ray, uint64_t pixel, uint32_t sample,
-                                                         SurfacePoint* hit) const;
+  // The W that trace() estimates at the first hits of `samples` (front side, same rays, traced as
+  // one stream), with those hits in `hits`; out[i] nullopt where it estimates none there. For the
+  // sparse cache (--sparse).
+  void first_hit_obscurance(const CameraSample* samples, size_t count, std::optional<ObscuranceEstimate>* out,
+                            SurfacePoint* hits) const;
 
  private:
   // An obscurance estimate a path asked for, and where R(P) IA W goes in its sample's AOVs.

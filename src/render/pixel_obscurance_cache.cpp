@@ -30,23 +30,24 @@ PixelObscuranceCache build_pixel_obscurance_cache(std::vector<SparsePoint> centr
   PixelObscuranceCache cache(centres, settings, dmax);
   // A pixel's estimate: the mean W of its samples whose first hits may take the cached value,
   // weighted by their share of the pixel's samples.
-  const SparseEstimate estimate = [&](uint32_t pixel) {
-    double sum[3] = {0, 0, 0};
-    uint32_t used = 0;
-    uint64_t rays = 0;
-    for (uint32_t s = 0; s < spp; ++s) {
-      SurfacePoint hit;
-      const std::optional<ObscuranceEstimate> e = first_hit(pixel, s, &hit);
-      if (!e || !cache.compatible(pixel, PixelObscuranceCache::point_of(hit))) continue;
-      for (int c = 0; c < 3; ++c) sum[c] += e->w[c];
-      rays += e->traced;
-      ++used;
+  const SparseEstimate estimate = [&](const uint32_t* pixels, size_t count, SparseSample* out) {
+    std::vector<std::optional<ObscuranceEstimate>> w(count * spp);
+    std::vector<SurfacePoint> hits(count * spp);
+    first_hit(pixels, count, w.data(), hits.data());
+    for (size_t k = 0; k < count; ++k) {
+      double sum[3] = {0, 0, 0};
+      uint32_t used = 0;
+      out[k] = SparseSample{};
+      for (uint32_t s = 0; s < spp; ++s) {
+        const size_t j = k * spp + s;
+        if (!w[j] || !cache.compatible(pixels[k], PixelObscuranceCache::point_of(hits[j]))) continue;
+        for (int c = 0; c < 3; ++c) sum[c] += w[j]->w[c];
+        out[k].rays += w[j]->traced;
+        ++used;
+      }
+      out[k].weight = float(used) / float(spp);
+      if (used) out[k].w = Rgb(float(sum[0] / used), float(sum[1] / used), float(sum[2] / used));
     }
-    SparseSample out;
-    out.rays = rays;
-    out.weight = float(used) / float(spp);
-    if (used) out.w = Rgb(float(sum[0] / used), float(sum[1] / used), float(sum[2] / used));
-    return out;
   };
   SparseGridResult grid = sparse_grid(centres, width, height, dmax, settings, seed, threads, estimate, progress);
   cache.w = std::move(grid.w);

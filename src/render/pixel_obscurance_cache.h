@@ -50,11 +50,13 @@ class PixelObscuranceCache {
   float dmax_;
 };
 
-// W of sample `sample` of `pixel` at its first hit, estimated exactly as the integrator's trace()
-// does, with that hit in `*hit`; nullopt where trace() estimates no first-hit W (a miss, a black
-// diffuse lobe, the back of a one-sided material). Must be thread-safe.
-using FirstHitObscurance =
-    std::function<std::optional<ObscuranceEstimate>(uint64_t pixel, uint32_t sample, SurfacePoint* hit)>;
+// For pixels `pixels[0 .. count)`, the W at the first hit of each of their spp samples (sample s
+// of pixel k in out[k * spp + s]), estimated exactly as the integrator's trace() does, with those
+// hits in `hits` (same layout); nullopt where trace() estimates no first-hit W (a miss, a black
+// diffuse lobe, the back of a one-sided material). A batch, so that its rays can be traced as one
+// stream. Called from several threads at once.
+using FirstHitObscurance = std::function<void(const uint32_t* pixels, size_t count,
+                                              std::optional<ObscuranceEstimate>* out, SurfacePoint* hits)>;
 
 // Runs the quadtree over `centres` (width x height, from primary_hits) with `spp` samples per
 // pixel. `seed` chooses the validation pixels; the result does not depend on `threads`.

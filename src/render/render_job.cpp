@@ -91,8 +91,13 @@ RenderResult render_image(const RayScene& scene, const Camera& camera, const Ren
       throw InputError("", "--sparse", "sparse sampling is for the obscurance integrator, not " + render.integrator);
     const auto cache_start = std::chrono::steady_clock::now();
     const ObscuranceIntegrator dense(inputs);  // the integrator's own estimates, before the cache exists
-    const FirstHitObscurance first_hit = [&](uint64_t pixel, uint32_t s, SurfacePoint* hit) {
-      return dense.first_hit_obscurance(camera_ray(pixel, s), pixel, s, hit);
+    const FirstHitObscurance first_hit = [&](const uint32_t* pixels, size_t count,
+                                             std::optional<ObscuranceEstimate>* out, SurfacePoint* hits) {
+      std::vector<CameraSample> samples;
+      samples.reserve(count * render.spp);
+      for (size_t k = 0; k < count; ++k)
+        for (uint32_t s = 0; s < render.spp; ++s) samples.push_back({camera_ray(pixels[k], s), pixels[k], s});
+      dense.first_hit_obscurance(samples.data(), samples.size(), out, hits);
     };
     std::vector<PrimaryHit> centres;
     arena.execute([&] { centres = primary_hits(scene, camera, render.width, render.height); });

@@ -11,10 +11,12 @@ std::vector<SparsePoint> sparse_points(const std::vector<PrimaryHit>& hits) {
 SparseGridResult sparse_obscurance(const std::vector<PrimaryHit>& hits, uint32_t width, uint32_t height,
                                    const ObscuranceEstimator& estimator, uint32_t dim, const SparseSettings& settings,
                                    uint64_t seed, uint32_t threads, Progress* progress) {
-  const SparseEstimate estimate = [&](uint32_t i) {
-    const PrimaryHit& h = hits[i];
-    const ObscuranceEstimate e = estimator.estimate(h.p, h.ng, h.ns, i, dim);
-    return SparseSample{e.w, e.traced, 1.0f};
+  const SparseEstimate estimate = [&](const uint32_t* indices, size_t count, SparseSample* out) {
+    for (size_t k = 0; k < count; ++k) {
+      const PrimaryHit& h = hits[indices[k]];
+      const ObscuranceEstimate e = estimator.estimate(h.p, h.ng, h.ns, indices[k], dim);
+      out[k] = {e.w, e.traced, 1.0f};
+    }
   };
   return sparse_grid(sparse_points(hits), width, height, estimator.dmax(), settings, seed, threads, estimate, progress);
 }

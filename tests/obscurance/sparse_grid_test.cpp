@@ -20,7 +20,9 @@ SparseGridResult flat_grid(uint32_t split_at, bool stray) {
   if (stray) points[10 * n + 11].group = 7;
   SparseSettings s;
   s.validation = 0;
-  const SparseEstimate constant = [](uint32_t) { return SparseSample{Rgb(0.5f), 1, 1.0f}; };
+  const SparseEstimate constant = [](const uint32_t*, size_t count, SparseSample* out) {
+    for (size_t k = 0; k < count; ++k) out[k] = {Rgb(0.5f), 1, 1.0f};
+  };
   return sparse_grid(points, n, n, 1.0f, s, 0, 1, constant, nullptr);
 }
 
