@@ -162,24 +162,30 @@ class Grid {
   }
 
   // Estimates W at `indices` in parallel (each a pure function of its index), marking them `kind`.
+  // Batches of kBatch consecutive indices, fixed whatever the threads: a batch's rays go out as
+  // one stream, and the results must not depend on how the work was grouped.
   void estimate(const std::vector<uint32_t>& indices, SparseKind kind) {
+    constexpr size_t kBatch = 64;
+    const size_t batches = (indices.size() + kBatch - 1) / kBatch;
     std::atomic<uint64_t> rays{0};
     arena_.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<size_t>(0, indices.size(), 64), [&](const tbb::blocked_range<size_t>& r) {
-        if (progress_ && progress_->cancel.load(std::memory_order_relaxed)) return;
-        uint64_t local = 0;
-        std::vector<SparseSample> out(r.size());
-        estimate_(indices.data() + r.begin(), r.size(), out.data());
-        for (size_t j = r.begin(); j != r.end(); ++j) {
-          const uint32_t i = indices[j];
-          const SparseSample& e = out[j - r.begin()];
-          result_.w[i] = e.w;
-          result_.weight[i] = e.weight;
-          result_.kind[i] = kind;
-          local += e.rays;
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, batches, 1), [&](const tbb::blocked_range<size_t>& r) {
+        std::vector<SparseSample> out(kBatch);
+        for (size_t b = r.begin(); b != r.end(); ++b) {
+          if (progress_ && progress_->cancel.load(std::memory_order_relaxed)) return;
+          const size_t first = b * kBatch, count = std::min(kBatch, indices.size() - first);
+          estimate_(indices.data() + first, count, out.data());
+          uint64_t local = 0;
+          for (size_t j = 0; j < count; ++j) {
+            const uint32_t i = indices[first + j];
+            result_.w[i] = out[j].w;
+            result_.weight[i] = out[j].weight;
+            result_.kind[i] = kind;
+            local += out[j].rays;
+          }
+          rays += local;
+          if (progress_) progress_->done += count, progress_->rays += local;
         }
-        rays += local;
-        if (progress_) progress_->done += r.size(), progress_->rays += local;
       });
     });
     if (progress_ && progress_->cancel) throw Cancelled();
