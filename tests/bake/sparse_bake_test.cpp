@@ -18,9 +18,10 @@ namespace obscura {
 namespace {
 
 // The Cornell box's lightmap, dense and sparse with the same seed. Estimated texels use the same
-// element index and rays as the dense bake, so they match it exactly; the validation texels are a
-// uniform random sample of the interpolated ones, so the actual RMSE over the interpolated texels
-// must lie within 4 reported standard errors of the reported RMSE (two-sided false alarm 6e-5).
+// element index and rays as the dense bake, so they match it (up to stream arithmetic); the
+// validation texels are a uniform random sample of the interpolated ones, so the actual RMSE over
+// the interpolated texels must lie within 4 reported standard errors of the reported RMSE
+// (two-sided false alarm 6e-5).
 struct SparseAtlasBake : ::testing::Test {
   SparseAtlasBake() : scene(*make_builtin_scene("cornell-box")), rs(device, scene) {
     settings.target = BakeTarget::Atlas;
@@ -57,7 +58,9 @@ TEST_F(SparseAtlasBake, StaysWithinItsReportedError) {
       const Rgb d = values.obscurance[i] - dense.obscurance[i];
       sum += (double(d.r) * d.r + double(d.g) * d.g + double(d.b) * d.b) / 3, ++n;
     } else if (r.kind[i] != kSparseNone) {
-      ASSERT_EQ(values.obscurance[i].g, dense.obscurance[i].g) << "estimated texel " << i << " differs from the dense bake";
+      // Equal up to Embree's stream arithmetic (estimate_many groups texels differently here).
+      ASSERT_NEAR(values.obscurance[i].g, dense.obscurance[i].g, 1e-6) << "estimated texel " << i
+                                                                       << " differs from the dense bake";
     }
   }
   const double actual = std::sqrt(sum / n);
