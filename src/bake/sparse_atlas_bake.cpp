@@ -35,6 +35,8 @@ SparseBakeResult run_sparse_atlas_bake(const Baker& baker, const BakeElements& e
     });
   });
   if (progress && progress->cancel) throw Cancelled();
+  SparseBakeResult out;
+  for (uint32_t r : values.rays) out.probe_rays += r;
 
   const uint32_t width = elements.atlas.width, height = elements.atlas.height;
   constexpr uint32_t kNoTexel = ~0u;
@@ -60,7 +62,6 @@ SparseBakeResult run_sparse_atlas_bake(const Baker& baker, const BakeElements& e
     }
   };
   const SparseGridResult grid = sparse_grid(points, width, height, baker.dmax(), settings, seed, threads, estimate, progress);
-  SparseBakeResult out;
   out.kind.assign(n, kSparseNone);
   for (size_t g = 0; g < points.size(); ++g) {
     if (element_at[g] == kNoTexel || grid.kind[g] == kSparseNone) continue;

@@ -19,6 +19,7 @@ struct SparseBakeResult {
   BakeRunStats run;
   SparseStats sparse;
   std::vector<uint8_t> kind;  // SparseKind per element (0: unusable or inside geometry)
+  uint64_t probe_rays = 0;    // of run.rays, the validity probe's (the same as a dense bake's)
 };
 
 // Fills `values` (resized here) for the atlas elements of `baker`; interpolated texels cast only

@@ -146,6 +146,7 @@ int run_bake_command(const BakeOptions& o) {
   BakeRunStats stats;
   SparseStats sparse;
   std::vector<uint8_t> sparse_kind;  // per element, with --sparse
+  uint64_t sparse_probe_rays = 0;
   try {
     ProgressBar bar(progress, std::string("bake ") + bake_target_name(bake.target), o.progress);
     if (bake.sparse) {
@@ -154,6 +155,7 @@ int run_bake_command(const BakeOptions& o) {
       stats = r.run;
       sparse = r.sparse;
       sparse_kind = r.kind;
+      sparse_probe_rays = r.probe_rays;
     } else {
       stats = run_bake(baker, values, job, &progress);
     }
@@ -215,10 +217,10 @@ int run_bake_command(const BakeOptions& o) {
                  *bake.target_error, mean, quantile(0.1), quantile(0.5), quantile(0.9), quantile(1.0));
   }
   if (bake.sparse) {
-    // The dense bake casts the probe at every texel and `rays` for W at every usable one (an upper
+    // The dense bake casts the same probe, and `rays` for W at every usable texel (an upper
     // bound: the estimator skips directions below the surface).
-    const uint64_t dense_rays = uint64_t(elements.elements.size()) * bake.invalid_probe_rays +
-                                uint64_t(elements.elements.size() - elements.unusable) * bake.rays;
+    const uint64_t dense_rays =
+        sparse_probe_rays + uint64_t(elements.elements.size() - elements.unusable) * bake.rays;
     summary["sparse"] = sparse.to_json();
     summary["sparse"]["dense_rays"] = dense_rays;
     std::fprintf(stderr,
