@@ -66,7 +66,7 @@ void EstimatorOptions::add_to(CLI::App& app, const std::string& default_sampler)
   app.add_option("--lightshot-paths", lightshot_paths, "Light paths shot for --ambient lightshot / --expand-direct (default 100000)")
       ->check(CLI::PositiveNumber);
   app.add_flag("--expand-direct", expand_direct,
-               "Important secondary reflectors (4.4): virtual point lights from light-shot first hits, within dmax");
+               "Important secondary reflectors (4.4): virtual point lights from light-shot first hits add the first bounce; IA keeps the later ones");
   app.add_option("--vpls", vpls, "Virtual point lights for --expand-direct (default 256)")->check(CLI::PositiveNumber);
 }
 

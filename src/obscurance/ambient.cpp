@@ -20,6 +20,12 @@ Rgb ambient_intensity(Rgb rave, Rgb emitted, double total_area, bool color_bleed
   return ia;
 }
 
+Rgb ambient_intensity_after_first_bounce(Rgb rave, Rgb ia) {
+  Rgb later;
+  for (int c = 0; c < 3; ++c) later[c] = std::clamp(rave[c], 0.0f, kMaxReflectivity) * ia[c];
+  return later;
+}
+
 AmbientTerm compute_ambient(const Scene& scene, bool color_bleeding) {
   AmbientTerm a;
   double reflect[3] = {0, 0, 0}, emit[3] = {0, 0, 0};

@@ -24,4 +24,10 @@ AmbientTerm compute_ambient(const Scene& scene, bool color_bleeding);
 // IA from a given Rave and emitted sum, for users who override Rave.
 Rgb ambient_intensity(Rgb average_reflectivity, Rgb emitted, double total_area, bool color_bleeding);
 
+// IA without the light reflected once, for when that first bounce is added explicitly (the
+// virtual point lights of --expand-direct, 4.4). Eq. 4.2 is the geometric series
+// (E / A)(1 + Rave + Rave^2 + ...) whose first term, the direct light, is what the VPLs reflect;
+// eq. 3.3 is the same series times Rave. Either way the rest is Rave x IA.
+Rgb ambient_intensity_after_first_bounce(Rgb average_reflectivity, Rgb ambient_intensity);
+
 }  // namespace obscura

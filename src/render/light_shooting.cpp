@@ -56,7 +56,8 @@ LightShotAmbient shoot_from_lights(const RayScene& scene, uint32_t paths, uint64
   if (sources.empty()) return out;
   const Distribution1D choose(weights);
 
-  double e[3] = {0, 0, 0}, r[3] = {0, 0, 0};
+  double e[3] = {0, 0, 0}, r[3] = {0, 0, 0};          // every hit
+  double e_later[3] = {0, 0, 0}, r_later[3] = {0, 0, 0};  // second and later hits
   const uint32_t vpls = std::min(vpl_count, out.paths);
   for (uint32_t k = 0; k < out.paths; ++k) {
     const uint64_t path_key = hash_combine(seed, k);
@@ -98,6 +99,10 @@ LightShotAmbient shoot_from_lights(const RayScene& scene, uint32_t paths, uint64
       for (int c = 0; c < 3; ++c) {
         e[c] += w[c];
         r[c] += double(w[c]) * rd[c];
+        if (bounce > 1) {
+          e_later[c] += w[c];
+          r_later[c] += double(w[c]) * rd[c];
+        }
       }
       if (bounce == 1 && k < vpls && !rd.is_black())
         out.vpls.push_back({sp.position, sp.shading_normal, w * rd / float(vpls)});
@@ -141,6 +146,9 @@ LightShotAmbient shoot_from_lights(const RayScene& scene, uint32_t paths, uint64
       out.average_reflectivity[c] = e[c] > 0 ? float(r[c] / e[c]) : 0.0f;
       out.ambient_intensity[c] = float(e[c] / k / out.area_reached);
       out.ambient_intensity_no_color_bleeding[c] = float(r[c] / k / out.area_reached);
+      out.later_average_reflectivity[c] = e_later[c] > 0 ? float(r_later[c] / e_later[c]) : 0.0f;
+      out.later_ambient_intensity[c] = float(e_later[c] / k / out.area_reached);
+      out.later_ambient_intensity_no_color_bleeding[c] = float(r_later[c] / k / out.area_reached);
     }
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -151,6 +159,9 @@ nlohmann::json to_json(const LightShotAmbient& shot) {
   return {{"Rave", to_json_array(shot.average_reflectivity)},
           {"IA", {{"color_bleeding", to_json_array(shot.ambient_intensity)},
                   {"no_color_bleeding", to_json_array(shot.ambient_intensity_no_color_bleeding)}}},
+          {"Rave_later_hits", to_json_array(shot.later_average_reflectivity)},
+          {"IA_later_hits", {{"color_bleeding", to_json_array(shot.later_ambient_intensity)},
+                             {"no_color_bleeding", to_json_array(shot.later_ambient_intensity_no_color_bleeding)}}},
           {"area_reached", shot.area_reached},
           {"total_area", shot.total_area},
           {"paths", shot.paths},

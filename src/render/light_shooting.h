@@ -7,6 +7,9 @@
 //   with colour bleeding (as eq. 4.2: Phi / (A (1 - Rave)) when everything is reached) and
 //   S / (K A_reached) without (as eq. 3.3). Light that leaves the scene or never reaches hidden
 //   surfaces no longer inflates IA.
+// The same tallies over the second and later hits only give the ambient term that remains when
+// the first bounce is carried explicitly by the VPLs (--expand-direct): a first hit receives the
+// direct light, whose reflection the VPLs re-emit, so counting it in IA too would count it twice.
 // The first hits of the first `vpl_count` paths (those that hit something) become virtual point lights: the direct light that
 // surface received, re-emitted diffusely (power P R(Q) / vpl_count, in flux / pi units).
 #pragma once
@@ -30,6 +33,9 @@ struct LightShotAmbient {
   Rgb average_reflectivity;  // Rave as seen by the light
   Rgb ambient_intensity;     // IA with colour bleeding
   Rgb ambient_intensity_no_color_bleeding;
+  Rgb later_average_reflectivity;  // Rave, IA from the second and later hits (used with the VPLs)
+  Rgb later_ambient_intensity;
+  Rgb later_ambient_intensity_no_color_bleeding;
   double area_reached = 0, total_area = 0;
   uint32_t paths = 0;
   uint64_t hits = 0, rays = 0;

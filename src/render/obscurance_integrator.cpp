@@ -33,15 +33,16 @@ ObscuranceIntegrator::ObscuranceIntegrator(const IntegratorInputs& inputs)
 }
 
 Rgb ObscuranceIntegrator::expanded_direct(Vec3 p, Vec3 ng, Vec3 ns, Rgb r, RayCounts& counts) const {
-  // Radiance R / pi * sum of Phi_v cos_p cos_v / d^2, with d^2 clamped at (dmax / 10)^2 so that
-  // points next to a VPL do not spike (the usual instant-radiosity bias), and VPLs beyond dmax
-  // left to the ambient term.
-  const float dmax2 = in_.dmax * in_.dmax, clamp2 = dmax2 * 0.01f;
+  // Radiance R / pi * sum of Phi_v cos_p cos_v / d^2 over every visible VPL, at any distance: the
+  // ambient term no longer holds the first bounce (render_job), so a VPL left out would be light
+  // lost. d^2 is clamped at (dmax / 10)^2 so that points next to a VPL do not spike (the usual
+  // instant-radiosity bias); in bench/RESULTS.md 0.1 dmax beat 0.03 and 0.3.
+  const float clamp2 = in_.dmax * in_.dmax * 0.01f;
   Rgb sum(0.0f);
   for (const VirtualPointLight& v : *in_.vpls) {
     const Vec3 d = v.position - p;
     const float dist2 = dot(d, d);
-    if (!(dist2 < dmax2) || dist2 == 0) continue;
+    if (!(dist2 > 0)) continue;
     const Vec3 dir = d / std::sqrt(dist2);
     const float cos_p = dot(ns, dir), cos_v = -dot(v.normal, dir);
     if (cos_p <= 0 || cos_v <= 0 || dot(ng, dir) <= 0) continue;

@@ -42,7 +42,7 @@ class ObscuranceIntegrator final : public Integrator {
   // ones, whose ray count is not known in advance).
   void trace_path(const CameraSample& cs, uint32_t index, Rgb* aovs, RayCounts& counts, Batch& batch) const;
 
-  // Light from the important secondary reflectors (4.4): the virtual point lights within dmax.
+  // Light from the important secondary reflectors (4.4): the first bounce, from every visible VPL.
   Rgb expanded_direct(Vec3 p, Vec3 ng, Vec3 ns, Rgb r, RayCounts& counts) const;
 
   IntegratorInputs in_;

@@ -60,6 +60,19 @@ AmbientTerm resolve_ambient(const RayScene& scene, const ObscuranceSettings& set
   return a;
 }
 
+namespace {
+
+// With --expand-direct the VPLs add the first bounce explicitly, so the ambient term keeps only
+// the later bounces (an explicit IA override is left as given).
+Rgb ambient_beside_vpls(const AmbientTerm& a, const ObscuranceSettings& settings, const LightShotAmbient& shot) {
+  if (settings.ambient_intensity) return a.ambient_intensity;
+  if (settings.ambient == "lightshot" && shot.valid())
+    return settings.color_bleeding ? shot.later_ambient_intensity : shot.later_ambient_intensity_no_color_bleeding;
+  return ambient_intensity_after_first_bounce(a.average_reflectivity, a.ambient_intensity);
+}
+
+}  // namespace
+
 RenderResult render_image(const RayScene& scene, const Camera& camera, const RenderSettings& render,
                           const ObscuranceSettings& obscurance, Progress* progress) {
   validate(render);
@@ -67,7 +80,9 @@ RenderResult render_image(const RayScene& scene, const Camera& camera, const Ren
   const auto start = std::chrono::steady_clock::now();
   const LightSet lights(scene);
   RenderResult result;
-  const AmbientTerm ambient = resolve_ambient(scene, obscurance, render.seed, &result.lightshot);
+  AmbientTerm ambient = resolve_ambient(scene, obscurance, render.seed, &result.lightshot);
+  const bool vpls = obscurance.expand_direct && result.lightshot && !result.lightshot->vpls.empty();
+  if (vpls) ambient.ambient_intensity = ambient_beside_vpls(ambient, obscurance, *result.lightshot);
   result.average_reflectivity = ambient.average_reflectivity;
   result.ambient_intensity = ambient.ambient_intensity;
   IntegratorInputs inputs{scene,
@@ -77,7 +92,7 @@ RenderResult render_image(const RayScene& scene, const Camera& camera, const Ren
                                 obscurance.dmax ? *obscurance.dmax : default_dmax(scene.bounds()),
                                 ambient.average_reflectivity,
                                 ambient.ambient_intensity,
-                                obscurance.expand_direct && result.lightshot ? &result.lightshot->vpls : nullptr};
+                                vpls ? &result.lightshot->vpls : nullptr};
   const auto pixel_sampler = make_sampler(render.sampler, render.spp, render.seed);
   const PinholeCamera pinhole(camera, render.width, render.height);
   auto camera_ray = [&](uint64_t pixel, uint32_t s) {

@@ -28,8 +28,9 @@ struct ObscuranceSettings {
   // lights, render/light_shooting.h); explicit Rave / IA overrides win over both.
   std::string ambient = "analytic";
   uint32_t lightshot_paths = 100000;
-  // Important secondary reflectors (4.4): virtual point lights from the light-shot first hits,
-  // each lighting diffuse points within dmax (obscurance integrator only).
+  // Important secondary reflectors (4.4): virtual point lights from the light-shot first hits add
+  // the first bounce at every visible distance, and IA keeps only the later bounces (obscurance
+  // integrator only).
   bool expand_direct = false;
   uint32_t vpls = 256;
   // Adaptive sampling (8.3.1): when set, `rays` is the batch size and batches stop once the

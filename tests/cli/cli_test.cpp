@@ -113,7 +113,9 @@ TEST_F(Cli, NonDiffuseAndLightShotOptions) {
   EXPECT_EQ(stats["settings"]["obscurance"]["nondiffuse"], "ambient");
   EXPECT_EQ(stats["ambient"], "lightshot");
   EXPECT_EQ(stats["lightshot"]["paths"], 2000);
-  EXPECT_EQ(stats["IA"], stats["lightshot"]["IA"]["color_bleeding"]);
+  // With --expand-direct the VPLs add the first bounce: IA is the light-shot later-hit tally.
+  EXPECT_EQ(stats["IA"], stats["lightshot"]["IA_later_hits"]["color_bleeding"]);
+  EXPECT_NE(stats["IA"], stats["lightshot"]["IA"]["color_bleeding"]);
   EXPECT_NE(stats["IA"], stats["analytic"]["IA"]);
   const Result info = run("info builtin:cornell-aimed --json --lightshot-paths 5000");
   ASSERT_EQ(info.exit_code, 0) << info.output;

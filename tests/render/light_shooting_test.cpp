@@ -31,6 +31,13 @@ TEST(LightShooting, ClosedFurnaceMatchesTheAnalyticTerm) {
     // 1/A^2), so with 20000 paths the standard error of IA is sqrt(2 / 20000) * 2 / 1 = 0.02.
     EXPECT_NEAR(shot.ambient_intensity[c], 2.0, 4.5 * 0.02);
     EXPECT_NEAR(shot.ambient_intensity_no_color_bleeding[c], 1.0, 4.5 * 0.01);
+    // Without the first hits (the direct light, which --expand-direct's VPLs reflect): the later
+    // hits of a path number n with probability 2^-(n+1), mean 1 and variance 2, so IA = R / (1 - R) = 1 with standard
+    // error sqrt(2 / 20000) = 0.01; and Rave x the analytic split says the same.
+    EXPECT_NEAR(shot.later_ambient_intensity[c], 1.0, 4.5 * 0.01);
+    EXPECT_NEAR(shot.later_ambient_intensity_no_color_bleeding[c], 0.5, 4.5 * 0.005);
+    EXPECT_NEAR(shot.later_average_reflectivity[c], 0.5, 1e-6);
+    EXPECT_NEAR(ambient_intensity_after_first_bounce(Rgb(0.5f), Rgb(2.0f))[c], 1.0, 1e-6);
   }
   EXPECT_EQ(shot.vpls.size(), 16u);
 }

@@ -99,6 +99,39 @@ TEST(Furnace, ObscurancesMatchTheClosedFormWhenNothingIsWithinDmax) {
   }
 }
 
+// With --expand-direct the furnace still comes out right: VPLs on a sphere light every point of it
+// alike (cos_p cos_v / d^2 = 1 / (4 R^2) for any two points), so they add the first bounce a a Le
+// exactly, at every distance; IA then keeps only the later bounces, a Le / (1 - a), whether
+// analytic (Rave x eq. 4.2) or shot from the lights (the second and later hits).
+TEST(Furnace, ExpandDirectAddsTheFirstBounceAndIAKeepsTheRest) {
+  const Scene scene = load_scene("builtin:furnace");
+  const Material& m = scene.materials[scene.objects[0].material];
+  EmbreeDevice device;
+  const RayScene rs(device, scene);
+  RenderSettings r = small("obscurance", 0);
+  r.width = r.height = 32;
+  for (const char* ambient : {"analytic", "lightshot"}) {
+    ObscuranceSettings obs;
+    obs.dmax = 1e-4f;  // W = Rave; and every VPL lies far beyond dmax
+    obs.expand_direct = true;
+    obs.ambient = ambient;
+    obs.lightshot_paths = 20000;
+    const RenderResult result = render_image(rs, *scene.camera, r, obs, nullptr);
+    ASSERT_TRUE(result.lightshot.has_value());
+    ASSERT_EQ(result.lightshot->vpls.size(), obs.vpls);
+    for (int c = 0; c < 3; ++c) {
+      const double a = m.color[c], expected = m.emission[c] / (1.0 - a);
+      EXPECT_NEAR(result.ambient_intensity[c], a * m.emission[c] / (1 - a),
+                  ambient == std::string("analytic") ? 1e-6 : 4.5 * 0.01)  // light-shot: see LightShooting
+          << ambient;
+      // The light-shot IA's own error (shared by every pixel) enters times a^2 (R(P) W).
+      const double ia_error = ambient == std::string("analytic") ? 0.0 : a * a * 0.01;
+      const auto [mean, error] = mean_and_error(result.image.layers[0], c);
+      EXPECT_NEAR(mean, expected, 4.5 * (error + ia_error) + 1e-4) << ambient << " channel " << c;
+    }
+  }
+}
+
 TEST(Render, FinalIsDirectPlusIndirectPlusSpecularAndIndirectIsRTimesIATimesW) {
   const Scene scene = load_scene("builtin:cornell-box");
   EmbreeDevice device;
