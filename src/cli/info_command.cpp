@@ -39,7 +39,7 @@ int run_info(const InfoOptions& o) {
     const Material& m = scene.materials[i];
     materials.push_back({{"name", m.name}, {"color", to_json_array(m.color)}, {"texture", bool(m.color_texture)},
                          {"diffuse", m.diffuse}, {"specular", m.specular}, {"transparent", m.transparent},
-                         {"translucent", m.translucent}, {"ior", m.ior}, {"emission", to_json_array(m.emission)},
+                         {"translucent", m.translucent}, {"translucency", m.back_obscurance_factor()}, {"ior", m.ior}, {"emission", to_json_array(m.emission)},
                          {"triangles", use[i]}});
   }
   const AmbientTerm with_cb = compute_ambient(scene, true), without_cb = compute_ambient(scene, false);

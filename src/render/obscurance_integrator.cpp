@@ -143,10 +143,13 @@ void ObscuranceIntegrator::trace_path(const CameraSample& cs, uint32_t index, Rg
     // One-sided materials are black from behind.
     if (!m.two_sided && !sp.front_face) break;
     const Rgb tint = m.tint(sp.uv);
+    // Per side, what multiplies direct light and what multiplies IA W: the same on the front; on
+    // the back the leaf's translucency factor may differ from the lobe's fraction (6.2.3).
     const Rgb lobes[2] = {tint * m.diffuse, tint * m.transmission_color * m.translucent};
+    const Rgb ambient_lobes[2] = {lobes[0], tint * m.transmission_color * m.back_obscurance_factor()};
     for (int side = 0; side < 2; ++side) {
-      const Rgb r = lobes[side];
-      if (r.is_black()) continue;
+      const Rgb r = lobes[side], r_ambient = ambient_lobes[side];
+      if (r.is_black() && r_ambient.is_black()) continue;
       const Vec3 ng = side == 0 ? sp.geometric_normal : -sp.geometric_normal;
       const Vec3 ns = side == 0 ? sp.shading_normal : -sp.shading_normal;
       const uint64_t element = obscurance_element(pixel, sample, depth, side);
@@ -160,9 +163,12 @@ void ObscuranceIntegrator::trace_path(const CameraSample& cs, uint32_t index, Rg
         if (primary) aovs[kIndirect] += indirect;
         continue;
       }
-      const Vec2 u_light = pixel_sampler_->get_2d(pixel, sample, dim + Dim::LightPoint);
-      const float u_select = pixel_sampler_->get_1d(pixel, sample, dim + Dim::LightSelect);
-      const Rgb direct = in_.lights.direct_lambert(sp.position, ng, ns, r, u_select, u_light, false, 1.0f, counts);
+      Rgb direct(0.0f);
+      if (!r.is_black()) {
+        const Vec2 u_light = pixel_sampler_->get_2d(pixel, sample, dim + Dim::LightPoint);
+        const float u_select = pixel_sampler_->get_1d(pixel, sample, dim + Dim::LightSelect);
+        direct = in_.lights.direct_lambert(sp.position, ng, ns, r, u_select, u_light, false, 1.0f, counts);
+      }
       // Indirect light R(P) IA W(P): W now when cached (--sparse) or adaptive, else once the
       // batch's paths are done.
       Rgb indirect(0.0f);
@@ -176,13 +182,13 @@ void ObscuranceIntegrator::trace_path(const CameraSample& cs, uint32_t index, Rg
                                                          *in_.obscurance.target_error, in_.obscurance.max_rays);
         counts.record_batches(w.rays / adaptive_->batch_rays());
         counts.obscurance += w.traced;
-        indirect = r * in_.ambient_intensity * w.w;
+        indirect = r_ambient * in_.ambient_intensity * w.w;
         if (primary && side == 0) aovs[kObscurance] += w.w;
       } else {
         batch.queries.push_back({sp.position, ng, ns, element});
-        batch.pending.push_back({index, r * in_.ambient_intensity, throughput, primary, side == 0});
+        batch.pending.push_back({index, r_ambient * in_.ambient_intensity, throughput, primary, side == 0});
       }
-      if (in_.vpls) indirect += expanded_direct(sp.position, ng, ns, r, counts);
+      if (in_.vpls && !r.is_black()) indirect += expanded_direct(sp.position, ng, ns, r, counts);
       light += direct + indirect;
       if (primary && side == 0) {
         aovs[kDiffuse] += r;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "core/rgb.h"
@@ -31,6 +32,11 @@ struct Material {
   // transmitted from the back side. `absorption` is a(P).
   Rgb absorption{1.0f};
   float inner_dmax = 0.0f;
+  // Leaves and thin cards (6.2.3): the back side's obscurance, times this translucency factor,
+  // adds to the front's indirect light. Unset, the factor is the translucent fraction, so the
+  // back's indirect light follows the lobe as its direct light does; set, it is separate from
+  // the fraction (which keeps governing direct light through the card and the path tracer).
+  std::optional<float> translucency;
   // Alpha cut-out (leaf cards): where alpha_texture's coverage is below alpha_cutoff the surface is
   // a hole for every ray. The texture's alpha channel is the coverage (it may be color_texture).
   std::shared_ptr<const Texture> alpha_texture;
@@ -44,6 +50,8 @@ struct Material {
   Rgb average_diffuse_reflectivity() const {
     return (color_texture ? color * color_texture->average() : color) * diffuse;
   }
+  // The factor of the back side's obscurance (times tint and transmission colour).
+  float back_obscurance_factor() const { return translucency.value_or(translucent); }
   bool is_emissive() const { return !emission.is_black(); }
   bool is_purely_diffuse() const { return specular == 0 && transparent == 0 && translucent == 0; }
   bool has_inner_obscurance() const { return translucent > 0 && inner_dmax > 0; }

@@ -292,8 +292,8 @@ class SceneReader {
   Material read_material(const json& j, const std::string& path, const std::string& name) {
     check_known_keys(j, path,
                      {"color", "texture", "diffuse", "specular", "transparent", "translucent", "specular_color",
-                      "transmission_color", "ior", "emission", "two_sided", "absorption", "inner_dmax", "alpha",
-                      "alpha_cutoff"},
+                      "transmission_color", "ior", "emission", "two_sided", "absorption", "inner_dmax", "translucency",
+                      "alpha", "alpha_cutoff"},
                      file_);
     Material m;
     m.name = name;
@@ -335,6 +335,11 @@ class SceneReader {
     if (const json* v = find(j, "inner_dmax")) m.inner_dmax = positive(*v, child(path, "inner_dmax"));
     if (m.inner_dmax > 0 && m.translucent == 0)
       fail(child(path, "inner_dmax"), "inner obscurances need a translucent fraction > 0");
+    if (const json* v = find(j, "translucency")) {
+      if (m.inner_dmax > 0)
+        fail(child(path, "translucency"), "translucency is the thin-card (leaf) model; a material with inner_dmax uses inner obscurances");
+      m.translucency = number_in(*v, child(path, "translucency"), 0, 1, false, false);
+    }
     if (const json* v = find(j, "alpha")) {
       const std::string key = child(path, "alpha");
       const std::filesystem::path file = existing_file(*v, key, "alpha texture");

@@ -314,6 +314,21 @@ TEST(SceneJson, TranslucencyAndAlphaKeys) {
   EXPECT_NE(missing.find("key /materials/m/alpha"), std::string::npos) << missing;
   EXPECT_NE(missing.find("not found"), std::string::npos) << missing;
   EXPECT_NE(material_error(R"({"alpha_cutof": 0.5})").find("did you mean 'alpha_cutoff'"), std::string::npos);
+  // The leaf translucency factor: optional, in [0, 1], not with inner obscurances.
+  const std::string leaf = R"({"version": 1, "materials": {"leaf": {"diffuse": 0.7, "translucent": 0.3, "translucency": 0.6}},
+    "objects": [{"box": {"min": [0,0,0], "max": [1,1,1]}, "material": "leaf"}]})";
+  const Scene l = parse(leaf);
+  ASSERT_TRUE(l.materials[0].translucency.has_value());
+  EXPECT_FLOAT_EQ(*l.materials[0].translucency, 0.6f);
+  EXPECT_FLOAT_EQ(l.materials[0].back_obscurance_factor(), 0.6f);
+  EXPECT_FALSE(s.materials[0].translucency.has_value());
+  EXPECT_FLOAT_EQ(s.materials[0].back_obscurance_factor(), 0.8f);  // unset: the translucent fraction
+  EXPECT_NE(material_error(R"({"translucency": 1.5})").find("key /materials/m/translucency"), std::string::npos);
+  EXPECT_NE(material_error(R"({"translucency": -0.1})").find("key /materials/m/translucency"), std::string::npos);
+  EXPECT_NE(material_error(R"({"translucency": "much"})").find("key /materials/m/translucency"), std::string::npos);
+  EXPECT_NE(material_error(R"({"translucent": 1, "inner_dmax": 0.1, "translucency": 0.5})").find("key /materials/m/translucency"),
+            std::string::npos);
+  EXPECT_NE(material_error(R"({"translucensy": 0.5})").find("did you mean 'translucency'"), std::string::npos);
 }
 
 TEST(SceneJson, ObjectKinds) {
