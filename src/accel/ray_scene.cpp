@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstring>
 
 #include "core/error.h"
 
@@ -15,20 +16,51 @@ float offset_scale(Vec3 p) {
   return 1e-5f + m * 8e-6f;
 }
 
-// Embree filter (intersect and occluded): rejects hits where the alpha coverage is below the cutoff.
+uint64_t mix_bits(uint64_t h, uint64_t v) {
+  h ^= v + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
+  h ^= h >> 31;
+  h *= 0xd6e8feb86659fd93ull;
+  return h ^ (h >> 32);
+}
+
+uint32_t float_bits(float f) {
+  uint32_t u;
+  std::memcpy(&u, &f, sizeof u);
+  return u;
+}
+
+// A number in [0, 1) fixed by the ray (origin and direction, bit for bit) and the triangle it
+// meets: every query of the same ray decides alike, on any thread, and different rays are
+// independent. The ray is all a filter function sees, so it stands in for a sampler key.
+float coverage_draw(const RTCFilterFunctionNArguments* args, unsigned i, uint32_t object, uint32_t tri) {
+  const unsigned n = args->N;
+  uint64_t h = mix_bits(object, tri);
+  for (float f : {RTCRayN_org_x(args->ray, n, i), RTCRayN_org_y(args->ray, n, i), RTCRayN_org_z(args->ray, n, i),
+                  RTCRayN_dir_x(args->ray, n, i), RTCRayN_dir_y(args->ray, n, i), RTCRayN_dir_z(args->ray, n, i)})
+    h = mix_bits(h, float_bits(f));
+  return float(h >> 40) * 0x1p-24f;
+}
+
+// Embree filter (intersect and occluded): rejects hits where the alpha coverage is below the
+// cutoff (mask), or with probability 1 - coverage (blend).
 void alpha_filter(const RTCFilterFunctionNArguments* args) {
   const auto* cut = static_cast<const detail::AlphaCut*>(args->geometryUserPtr);
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] != -1) continue;
     const uint32_t tri = RTCHitN_primID(args->hit, args->N, i);
-    const float b1 = RTCHitN_u(args->hit, args->N, i), b2 = RTCHitN_v(args->hit, args->N, i);
-    Vec2 uv(0, 0);
-    const TriangleMesh& mesh = *cut->mesh;
-    if (!mesh.uvs.empty()) {
-      const uint32_t i0 = mesh.indices[3 * tri], i1 = mesh.indices[3 * tri + 1], i2 = mesh.indices[3 * tri + 2];
-      uv = mesh.uvs[i0] * (1.0f - b1 - b2) + mesh.uvs[i1] * b1 + mesh.uvs[i2] * b2;
+    float coverage = cut->factor;
+    if (cut->alpha) {
+      const float b1 = RTCHitN_u(args->hit, args->N, i), b2 = RTCHitN_v(args->hit, args->N, i);
+      Vec2 uv(0, 0);
+      const TriangleMesh& mesh = *cut->mesh;
+      if (!mesh.uvs.empty()) {
+        const uint32_t i0 = mesh.indices[3 * tri], i1 = mesh.indices[3 * tri + 1], i2 = mesh.indices[3 * tri + 2];
+        uv = mesh.uvs[i0] * (1.0f - b1 - b2) + mesh.uvs[i1] * b1 + mesh.uvs[i2] * b2;
+      }
+      coverage *= cut->alpha->alpha(uv);
     }
-    if (cut->alpha->alpha(uv) < cut->cutoff) args->valid[i] = 0;
+    const bool hole = cut->blend ? coverage_draw(args, i, cut->object, tri) >= coverage : coverage < cut->cutoff;
+    if (hole) args->valid[i] = 0;
   }
 }
 
@@ -78,8 +110,9 @@ RayScene::RayScene(const EmbreeDevice& device, const Scene& scene) : scene_(scen
     }
     std::copy(mesh.indices.begin(), mesh.indices.end(), indices);
     const Material& material = scene.materials[scene.objects[id].material];
-    if (material.alpha_texture) {
-      alpha_cuts_.push_back({&mesh, material.alpha_texture.get(), material.alpha_cutoff});
+    if (material.is_alpha_cut()) {
+      alpha_cuts_.push_back({&mesh, material.alpha_texture.get(), material.alpha_factor, material.alpha_cutoff,
+                             material.alpha_mode == Material::AlphaMode::kBlend, id});
       rtcSetGeometryUserData(geometry, &alpha_cuts_.back());
       rtcSetGeometryIntersectFilterFunction(geometry, alpha_filter);
       rtcSetGeometryOccludedFilterFunction(geometry, alpha_filter);

@@ -1,6 +1,7 @@
 // The immutable ray-tracing scene: Embree geometry plus the per-vertex data shading needs.
 // Alpha-cut materials (leaf cards) are holes for every ray where their coverage is below the
-// cutoff, by Embree intersection and occlusion filter functions on those objects only.
+// cutoff, by Embree intersection and occlusion filter functions on those objects only; blended
+// ones (glTF BLEND) let each ray through with probability 1 - coverage.
 #pragma once
 
 #include <embree3/rtcore.h>
@@ -20,8 +21,11 @@ namespace detail {
 // hits where the coverage is below the cutoff into holes, for closest and any-hit queries alike.
 struct AlphaCut {
   const TriangleMesh* mesh;
-  const Texture* alpha;
+  const Texture* alpha;  // null: the constant `factor` alone
+  float factor;
   float cutoff;
+  bool blend;     // stochastic coverage instead of the cutoff
+  uint32_t object;
 };
 }  // namespace detail
 

@@ -37,9 +37,14 @@ struct Material {
   // back's indirect light follows the lobe as its direct light does; set, it is separate from
   // the fraction (which keeps governing direct light through the card and the path tracer).
   std::optional<float> translucency;
-  // Alpha cut-out (leaf cards): where alpha_texture's coverage is below alpha_cutoff the surface is
-  // a hole for every ray. The texture's alpha channel is the coverage (it may be color_texture).
+  // Coverage (alpha): alpha_factor times alpha_texture's alpha channel (it may be color_texture).
+  // Mask (leaf cards, glTF MASK): where the coverage is below alpha_cutoff the surface is a hole
+  // for every ray. Blend (glTF BLEND): every ray passes through with probability 1 - coverage,
+  // decided by a hash of the ray and the triangle, so the same ray always decides alike.
+  enum class AlphaMode { kMask, kBlend };
   std::shared_ptr<const Texture> alpha_texture;
+  float alpha_factor = 1.0f;
+  AlphaMode alpha_mode = AlphaMode::kMask;
   float alpha_cutoff = 0.5f;
 
   // The surface colour at a texture coordinate: `color` times the texture, before lobe fractions.
@@ -55,7 +60,8 @@ struct Material {
   bool is_emissive() const { return !emission.is_black(); }
   bool is_purely_diffuse() const { return specular == 0 && transparent == 0 && translucent == 0; }
   bool has_inner_obscurance() const { return translucent > 0 && inner_dmax > 0; }
-  bool is_alpha_cut() const { return alpha_texture != nullptr; }
+  // Some rays may pass through: a coverage texture, or a constant coverage below 1.
+  bool is_alpha_cut() const { return alpha_texture != nullptr || alpha_factor < 1; }
 };
 
 }  // namespace obscura

@@ -198,20 +198,27 @@ std::shared_ptr<const Texture> coverage_from_grey(const Texture& t) {
   return std::make_shared<const Texture>(w, h, std::move(texels), std::move(alpha));
 }
 
-// Alpha cut-outs: OBJ `map_d` (an opacity texture, its alpha channel or else its grey level) and
-// glTF `alphaMode: MASK` (the base colour texture's alpha, `alphaCutoff`, default 0.5).
-void convert_alpha(const aiMaterial& m, TextureLoader& textures, Material& out) {
+// Alpha: OBJ `map_d` (an opacity texture, its alpha channel or else its grey level) is a cut-out.
+// glTF's coverage is the base colour factor's alpha times the base colour texture's:
+// `alphaMode: MASK` cuts where it is below `alphaCutoff` (default 0.5), `BLEND` lets rays through
+// with probability 1 - coverage; OPAQUE (the default) ignores alpha, as the glTF spec says.
+void convert_alpha(const aiMaterial& m, float base_alpha, TextureLoader& textures, Material& out) {
   aiString path;
   if (m.GetTextureCount(aiTextureType_OPACITY) > 0 && m.GetTexture(aiTextureType_OPACITY, 0, &path) == AI_SUCCESS)
     if (const auto t = textures.get(path.C_Str())) out.alpha_texture = t->has_alpha() ? t : coverage_from_grey(*t);
   aiString mode;
-  if (m.Get(AI_MATKEY_GLTF_ALPHAMODE, mode) == AI_SUCCESS && std::string(mode.C_Str()) == "MASK" &&
-      out.color_texture && out.color_texture->has_alpha()) {
-    out.alpha_texture = out.color_texture;
-    float cutoff = 0.5f;
-    if (m.Get(AI_MATKEY_GLTF_ALPHACUTOFF, cutoff) == AI_SUCCESS && std::isfinite(cutoff))
-      out.alpha_cutoff = std::clamp(cutoff, 0.0f, 1.0f);
+  if (m.Get(AI_MATKEY_GLTF_ALPHAMODE, mode) != AI_SUCCESS) return;
+  const std::string name = mode.C_Str();
+  if (name != "MASK" && name != "BLEND") return;
+  if (out.color_texture && out.color_texture->has_alpha()) out.alpha_texture = out.color_texture;
+  out.alpha_factor = std::isfinite(base_alpha) ? std::clamp(base_alpha, 0.0f, 1.0f) : 1.0f;
+  if (name == "BLEND") {
+    out.alpha_mode = Material::AlphaMode::kBlend;
+    return;
   }
+  float cutoff = 0.5f;
+  if (m.Get(AI_MATKEY_GLTF_ALPHACUTOFF, cutoff) == AI_SUCCESS && std::isfinite(cutoff))
+    out.alpha_cutoff = std::clamp(cutoff, 0.0f, 1.0f);
 }
 
 Material convert_material(const aiMaterial& m, unsigned index, float emissive_strength, TextureLoader& textures) {
@@ -219,7 +226,7 @@ Material convert_material(const aiMaterial& m, unsigned index, float emissive_st
   aiString name;
   out.name =
       m.Get(AI_MATKEY_NAME, name) == AI_SUCCESS && name.length > 0 ? name.C_Str() : "material " + std::to_string(index);
-  aiColor4D color;
+  aiColor4D color(0.8f, 0.8f, 0.8f, 1.0f);
   if (m.Get(AI_MATKEY_BASE_COLOR, color) == AI_SUCCESS || m.Get(AI_MATKEY_COLOR_DIFFUSE, color) == AI_SUCCESS)
     out.color = unit(color);
   for (aiTextureType type : {aiTextureType_BASE_COLOR, aiTextureType_DIFFUSE}) {
@@ -229,7 +236,7 @@ Material convert_material(const aiMaterial& m, unsigned index, float emissive_st
       break;
     }
   }
-  convert_alpha(m, textures, out);
+  convert_alpha(m, color.a, textures, out);
 
   aiColor4D emissive(0, 0, 0, 1);
   float strength = emissive_strength;

@@ -293,7 +293,7 @@ class SceneReader {
     check_known_keys(j, path,
                      {"color", "texture", "diffuse", "specular", "transparent", "translucent", "specular_color",
                       "transmission_color", "ior", "emission", "two_sided", "absorption", "inner_dmax", "translucency",
-                      "alpha", "alpha_cutoff"},
+                      "alpha", "alpha_mode", "alpha_cutoff"},
                      file_);
     Material m;
     m.name = name;
@@ -352,8 +352,17 @@ class SceneReader {
       if (!t.has_alpha()) fail(key, "alpha texture has no alpha channel: " + file.string());
       m.alpha_texture = std::make_shared<const Texture>(std::move(t));
     }
+    if (const json* v = find(j, "alpha_mode")) {
+      const std::string key = child(path, "alpha_mode");
+      if (!m.alpha_texture) fail(key, "alpha_mode needs an 'alpha' texture");
+      const std::string& mode = string(*v, key);
+      if (mode == "blend") m.alpha_mode = Material::AlphaMode::kBlend;
+      else if (mode != "mask") fail(key, "unknown alpha_mode '" + mode + "' (choose mask, blend)");
+    }
     if (const json* v = find(j, "alpha_cutoff")) {
       if (!m.alpha_texture) fail(child(path, "alpha_cutoff"), "alpha_cutoff needs an 'alpha' texture");
+      if (m.alpha_mode == Material::AlphaMode::kBlend)
+        fail(child(path, "alpha_cutoff"), "alpha_cutoff applies to alpha_mode 'mask', not 'blend'");
       m.alpha_cutoff = number_in(*v, child(path, "alpha_cutoff"), 0, 1, false, false);
     }
     return m;

@@ -236,6 +236,55 @@ TEST(AlphaCutCard, TransparentCardOccludesNothing) {
   }
 }
 
+// A blended card (glTF BLEND) of constant coverage c lets each ray through with probability 1 - c,
+// whatever else the ray does: W = c W_plane + (1 - c) open. The random sampler's rays are
+// independent, so the estimator's own standard error applies. Coverage 0 occludes nothing and
+// coverage 1 is an ordinary plane; the same ray decides alike every time it is traced.
+TEST(AlphaBlendCard, CoverageIsTheProbabilityOfStopping) {
+  const float h = 0.3f, dmax = 1.25f;
+  const Rgb rave(0.3f, 0.45f, 0.6f), rc(0.5f);
+  for (float coverage : {0.0f, 0.25f, 0.5f, 1.0f}) {
+    Material card = diffuse("card", rc);
+    card.alpha_mode = Material::AlphaMode::kBlend;
+    card.alpha_factor = coverage;
+    if (coverage == 1.0f)  // a texture of coverage 1 (factor 1 alone is no cut-out at all)
+      card.alpha_texture = std::make_shared<const Texture>(2, 2, std::vector<Rgb>(4, Rgb(1.0f)), std::vector<float>(4, 1.0f));
+    const Scene scene = ceiling_scene(h, card, std::nullopt);
+    ASSERT_TRUE(scene.materials[0].is_alpha_cut());
+    for (const char* rho : {"sqrt", "step"}) {
+      for (bool cb : {false, true}) {
+        const ObscuranceEstimate e = estimate_at_origin(scene, {}, cb, rave, "random", rho);
+        Rgb exact;
+        for (int ch = 0; ch < 3; ++ch) {
+          const double open = cb ? rave[ch] : 1.0;
+          exact[ch] = float(coverage * testing::plane_obscurance(rho, h, dmax, cb ? rc[ch] : 1.0, open) +
+                            (1 - coverage) * open);
+        }
+        if (coverage == 0) {
+          EXPECT_EQ(e.w, exact) << rho << " cb=" << cb;
+        } else {
+          expect_w(e, exact, "blended card, coverage " + std::to_string(coverage) + " " + rho);
+        }
+        EXPECT_EQ(estimate_at_origin(scene, {}, cb, rave, "random", rho).w, e.w) << "not deterministic";
+      }
+    }
+    // Straight up from n points spread over the floor: the stopped fraction is binomial(n, c),
+    // and closest-hit and any-hit queries of one ray agree.
+    EmbreeDevice device;
+    const RayScene rs(device, scene);
+    const int n = 20000;
+    int stopped = 0;
+    for (int i = 0; i < n; ++i) {
+      const Ray up{{0.001f * (i % 200), 0, 0.001f * (i / 200)}, {0, 1, 0}};
+      Hit hit;
+      const bool hits = rs.intersect(up, &hit);
+      EXPECT_EQ(rs.occluded(up), hits);
+      stopped += hits;
+    }
+    EXPECT_NEAR(double(stopped) / n, coverage, 4.5 * std::sqrt(coverage * (1 - coverage) / n) + 1e-9);
+  }
+}
+
 // Inner obscurance (eq. 6.1) at a point on one face of an infinite slab of thickness t, looking in:
 // a cosine ray at mu meets the other face at t / mu, so with b = t / dmax_m and u = mu^2,
 // G = integral_{b^2}^1 (1 - sqrt(b / sqrt(u))) du = 1 + b^2 / 3 - (4/3) sqrt(b); 0 once t >= dmax_m.

@@ -353,6 +353,57 @@ TEST_F(MeshImportTest, GltfAlphaMaskUsesBaseColourAlphaAndCutoff) {
   EXPECT_FALSE(scene2.materials.at(0).alpha_texture);
 }
 
+// glTF BLEND: the coverage is the base colour factor's alpha times the texture's alpha, and rays
+// pass with probability 1 - coverage; MASK also takes the factor; OPAQUE ignores both.
+TEST_F(MeshImportTest, GltfAlphaBlendIsStochasticCoverage) {
+  const float positions[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  std::vector<uint8_t> buffer(sizeof positions);
+  std::memcpy(buffer.data(), positions, sizeof positions);
+  const auto gltf = [&](const std::string& material) {
+    return R"({
+  "asset": {"version": "2.0"},
+  "scene": 0,
+  "scenes": [{"nodes": [0]}],
+  "nodes": [{"mesh": 0}],
+  "meshes": [{"name": "pane", "primitives": [{"attributes": {"POSITION": 0}, "material": 0}]}],
+  "materials": [)" + material + R"(],
+  "textures": [{"source": 0}],
+  "images": [{"uri": "data:image/bmp;base64,)" +
+           base64(tiny_bmp_rgba()) + R"("}],
+  "buffers": [{"byteLength": 36, "uri": "data:application/octet-stream;base64,)" +
+           base64(buffer) + R"("}],
+  "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36}],
+  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]}]
+})";
+  };
+  const auto import = [&](const std::string& name, const std::string& material) {
+    Scene scene;
+    import_mesh_file(write(name, gltf(material)), {}, scene);
+    EXPECT_EQ(scene.materials.size(), 1u) << name;
+    return scene.materials.at(0);
+  };
+  const Material constant = import("constant.gltf", R"({"name": "pane", "alphaMode": "BLEND",
+      "pbrMetallicRoughness": {"baseColorFactor": [0.2, 0.4, 0.6, 0.25]}})");
+  EXPECT_EQ(constant.alpha_mode, Material::AlphaMode::kBlend);
+  EXPECT_FLOAT_EQ(constant.alpha_factor, 0.25f);
+  EXPECT_FALSE(constant.alpha_texture);
+  EXPECT_TRUE(constant.is_alpha_cut());
+  const Material textured = import("textured.gltf", R"({"name": "pane", "alphaMode": "BLEND",
+      "pbrMetallicRoughness": {"baseColorTexture": {"index": 0}, "baseColorFactor": [1, 1, 1, 0.5]}})");
+  EXPECT_EQ(textured.alpha_mode, Material::AlphaMode::kBlend);
+  EXPECT_FLOAT_EQ(textured.alpha_factor, 0.5f);
+  ASSERT_TRUE(textured.alpha_texture);
+  EXPECT_EQ(textured.alpha_texture, textured.color_texture);
+  const Material mask = import("mask.gltf", R"({"name": "pane", "alphaMode": "MASK",
+      "pbrMetallicRoughness": {"baseColorFactor": [1, 1, 1, 0.25]}})");
+  EXPECT_EQ(mask.alpha_mode, Material::AlphaMode::kMask);
+  EXPECT_FLOAT_EQ(mask.alpha_factor, 0.25f);
+  EXPECT_TRUE(mask.is_alpha_cut());
+  const Material opaque = import("opaque.gltf", R"({"name": "pane",
+      "pbrMetallicRoughness": {"baseColorFactor": [1, 1, 1, 0.25]}})");
+  EXPECT_FALSE(opaque.is_alpha_cut());
+}
+
 // The image's top-left texel is red. glTF puts uv (0, 0) at the top-left of the image, OBJ at the
 // bottom-left; after import both must look up red where the file says "top-left".
 TEST_F(MeshImportTest, UvOrientationMatchesTextureLookupForObjAndGltf) {

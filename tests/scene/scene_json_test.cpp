@@ -314,6 +314,8 @@ TEST(SceneJson, TranslucencyAndAlphaKeys) {
   EXPECT_NE(missing.find("key /materials/m/alpha"), std::string::npos) << missing;
   EXPECT_NE(missing.find("not found"), std::string::npos) << missing;
   EXPECT_NE(material_error(R"({"alpha_cutof": 0.5})").find("did you mean 'alpha_cutoff'"), std::string::npos);
+  EXPECT_NE(material_error(R"({"alpha_mode": "blend"})").find("key /materials/m/alpha_mode"), std::string::npos);
+  EXPECT_NE(material_error(R"({"alpha_mod": "blend"})").find("did you mean 'alpha_mode'"), std::string::npos);
   // The leaf translucency factor: optional, in [0, 1], not with inner obscurances.
   const std::string leaf = R"({"version": 1, "materials": {"leaf": {"diffuse": 0.7, "translucent": 0.3, "translucency": 0.6}},
     "objects": [{"box": {"min": [0,0,0], "max": [1,1,1]}, "material": "leaf"}]})";
