@@ -68,6 +68,7 @@ void EstimatorOptions::add_to(CLI::App& app, const std::string& default_sampler)
   app.add_flag("--expand-direct", expand_direct,
                "Important secondary reflectors (4.4): virtual point lights from light-shot first hits add the first bounce; IA keeps the later ones");
   app.add_option("--vpls", vpls, "Virtual point lights for --expand-direct (default 256)")->check(CLI::PositiveNumber);
+  app.add_option("--vpl-samples", vpl_samples, "VPLs visited per shading point, an unbiased systematic subset (default 32; 0 = all)");
 }
 
 void EstimatorOptions::apply(ObscuranceSettings& obscurance, RenderSettings& render) const {
@@ -84,6 +85,7 @@ void EstimatorOptions::apply(ObscuranceSettings& obscurance, RenderSettings& ren
   if (lightshot_paths) obscurance.lightshot_paths = *lightshot_paths;
   if (expand_direct) obscurance.expand_direct = true;
   if (vpls) obscurance.vpls = *vpls;
+  if (vpl_samples) obscurance.vpl_samples = *vpl_samples;
 }
 
 }  // namespace obscura::cli

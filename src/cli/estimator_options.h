@@ -19,7 +19,7 @@ struct EstimatorOptions {
   std::optional<std::string> nondiffuse;
   std::optional<float> translucent_occluder;
   std::optional<std::string> ambient;
-  std::optional<uint32_t> lightshot_paths, vpls;
+  std::optional<uint32_t> lightshot_paths, vpls, vpl_samples;
   bool expand_direct = false;
 
   // `default_sampler` only names the default in the help text.

@@ -32,14 +32,22 @@ ObscuranceIntegrator::ObscuranceIntegrator(const IntegratorInputs& inputs)
   if (inputs.obscurance.target_error) adaptive_ = std::make_unique<AdaptiveObscuranceEstimator>(*estimator_);
 }
 
-Rgb ObscuranceIntegrator::expanded_direct(Vec3 p, Vec3 ng, Vec3 ns, Rgb r, RayCounts& counts) const {
+Rgb ObscuranceIntegrator::expanded_direct(Vec3 p, Vec3 ng, Vec3 ns, Rgb r, uint64_t element,
+                                          RayCounts& counts) const {
   // Radiance R / pi * sum of Phi_v cos_p cos_v / d^2 over every visible VPL, at any distance: the
   // ambient term no longer holds the first bounce (render_job), so a VPL left out would be light
   // lost. d^2 is clamped at (dmax / 10)^2 so that points next to a VPL do not spike (the usual
   // instant-radiosity bias); in bench/RESULTS.md 0.1 dmax beat 0.03 and 0.3.
   const float clamp2 = in_.dmax * in_.dmax * 0.01f;
+  // A systematic subset: every stride-th VPL from a hashed start, so each is visited with
+  // probability 1 / stride and the sum times stride is unbiased (the VPLs are in random order).
+  const std::vector<VirtualPointLight>& vpls = *in_.vpls;
+  const size_t n = vpls.size(), wanted = in_.obscurance.vpl_samples;
+  const double stride = wanted == 0 || wanted >= n ? 1.0 : double(n) / wanted;
+  const double start = stride * hash_to_float(hash_combine(element, 0x56504c));
   Rgb sum(0.0f);
-  for (const VirtualPointLight& v : *in_.vpls) {
+  for (double x = start; x < double(n); x += stride) {
+    const VirtualPointLight& v = vpls[size_t(x)];
     const Vec3 d = v.position - p;
     const float dist2 = dot(d, d);
     if (!(dist2 > 0)) continue;
@@ -50,7 +58,7 @@ Rgb ObscuranceIntegrator::expanded_direct(Vec3 p, Vec3 ng, Vec3 ns, Rgb r, RayCo
     if (in_.scene.occluded(spawn_ray_to(p, ng, offset_origin(v.position, v.normal)))) continue;
     sum += v.power * (cos_p * cos_v / std::max(dist2, clamp2));
   }
-  return r * sum * (1.0f / 3.14159265f);
+  return r * sum * float(stride / 3.14159265);
 }
 
 struct ObscuranceIntegrator::Batch {
@@ -188,7 +196,7 @@ void ObscuranceIntegrator::trace_path(const CameraSample& cs, uint32_t index, Rg
         batch.queries.push_back({sp.position, ng, ns, element});
         batch.pending.push_back({index, r_ambient * in_.ambient_intensity, throughput, primary, side == 0});
       }
-      if (in_.vpls && !r.is_black()) indirect += expanded_direct(sp.position, ng, ns, r, counts);
+      if (in_.vpls && !r.is_black()) indirect += expanded_direct(sp.position, ng, ns, r, element, counts);
       light += direct + indirect;
       if (primary && side == 0) {
         aovs[kDiffuse] += r;

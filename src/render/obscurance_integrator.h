@@ -43,7 +43,8 @@ class ObscuranceIntegrator final : public Integrator {
   void trace_path(const CameraSample& cs, uint32_t index, Rgb* aovs, RayCounts& counts, Batch& batch) const;
 
   // Light from the important secondary reflectors (4.4): the first bounce, from every visible VPL.
-  Rgb expanded_direct(Vec3 p, Vec3 ng, Vec3 ns, Rgb r, RayCounts& counts) const;
+  // `element` picks the systematic subset of VPLs visited (obscurance.vpl_samples).
+  Rgb expanded_direct(Vec3 p, Vec3 ng, Vec3 ns, Rgb r, uint64_t element, RayCounts& counts) const;
 
   IntegratorInputs in_;
   std::unique_ptr<Sampler> pixel_sampler_, obscurance_sampler_, inner_sampler_;

@@ -40,8 +40,8 @@ Rgb get_rgb(const nlohmann::json& j, const std::string& key, const std::string& 
 void read_settings(const nlohmann::json& j, const std::string& path, const std::string& file, ObscuranceSettings& s) {
   check_known_keys(j, path,
                    {"rays", "dmax", "rho", "color_bleeding", "average_reflectivity", "ambient_intensity", "nondiffuse",
-                    "translucent_occluder", "ambient", "lightshot_paths", "expand_direct", "vpls", "target_error", "max_rays",
-                    "sparse"},
+                    "translucent_occluder", "ambient", "lightshot_paths", "expand_direct", "vpls", "vpl_samples", "target_error",
+                    "max_rays", "sparse"},
                    file);
   if (j.contains("rays")) s.rays = get<uint32_t>(j, "rays", path, file);
   if (j.contains("dmax")) s.dmax = get<float>(j, "dmax", path, file);
@@ -55,6 +55,7 @@ void read_settings(const nlohmann::json& j, const std::string& path, const std::
   if (j.contains("lightshot_paths")) s.lightshot_paths = get<uint32_t>(j, "lightshot_paths", path, file);
   if (j.contains("expand_direct")) s.expand_direct = get<bool>(j, "expand_direct", path, file);
   if (j.contains("vpls")) s.vpls = get<uint32_t>(j, "vpls", path, file);
+  if (j.contains("vpl_samples")) s.vpl_samples = get<uint32_t>(j, "vpl_samples", path, file);
   if (j.contains("target_error")) s.target_error = get<float>(j, "target_error", path, file);
   if (j.contains("max_rays")) s.max_rays = get<uint32_t>(j, "max_rays", path, file);
   if (j.contains("sparse")) {
@@ -92,6 +93,7 @@ nlohmann::json to_json(const ObscuranceSettings& s) {
   j["lightshot_paths"] = s.lightshot_paths;
   j["expand_direct"] = s.expand_direct;
   j["vpls"] = s.vpls;
+  j["vpl_samples"] = s.vpl_samples;
   if (s.target_error) j["target_error"] = *s.target_error, j["max_rays"] = s.max_rays;
   if (s.sparse) j["sparse"] = to_json(*s.sparse);
   return j;

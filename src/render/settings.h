@@ -33,6 +33,9 @@ struct ObscuranceSettings {
   // integrator only).
   bool expand_direct = false;
   uint32_t vpls = 256;
+  // VPLs visited per shading point: a systematic subset (every vpls / vpl_samples-th, from a
+  // hashed start) weighted so its expectation is the sum over all; 0 = every VPL.
+  uint32_t vpl_samples = 32;
   // Adaptive sampling (8.3.1): when set, `rays` is the batch size and batches stop once the
   // standard error of W is below target_error, or before max_rays would be passed.
   std::optional<float> target_error;

@@ -136,6 +136,7 @@ TEST(NonDiffuseSettings, RoundTripAndErrors) {
   s.lightshot_paths = 1234;
   s.expand_direct = true;
   s.vpls = 7;
+  s.vpl_samples = 3;
   ObscuranceSettings back;
   read_settings(to_json(s), "/obscurance", "test.json", back);
   EXPECT_EQ(back.nondiffuse, "ambient");
@@ -144,6 +145,7 @@ TEST(NonDiffuseSettings, RoundTripAndErrors) {
   EXPECT_EQ(back.lightshot_paths, 1234u);
   EXPECT_TRUE(back.expand_direct);
   EXPECT_EQ(back.vpls, 7u);
+  EXPECT_EQ(back.vpl_samples, 3u);
   EXPECT_NO_THROW(validate(back));
   ObscuranceSettings bad;
   bad.nondiffuse = "mirror";
