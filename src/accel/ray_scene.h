@@ -44,7 +44,7 @@ class RayScene {
   // The same two queries for every ray of `stream`, read back with stream.hit() / occluded().
   // Thread-safe (distinct streams). Tiny scenes go to Embree's packet streams (rtcIntersect1M),
   // others ray by ray in one tight loop: bench/ray_probe.cpp measured streams 7 % faster than
-  // single rays on the 32-triangle Cornell box and 19-20 % slower at 740, 17k and 167k-1M
+  // single rays on the 32-triangle Cornell box and 19-23 % slower at 740, 17k and 167k-1M
   // triangles. Single rays answer exactly as intersect(ray); streams can differ in the last bits
   // of t and, rarely, for a ray starting within float precision of another surface, on the hit.
   void intersect(RayStream& stream) const;
@@ -67,39 +67,14 @@ class RayScene {
 };
 
 
-namespace detail {
-inline void fill_ray(const Ray& ray, RTCRay& r) {
-  r.org_x = ray.origin.x;
-  r.org_y = ray.origin.y;
-  r.org_z = ray.origin.z;
-  r.dir_x = ray.direction.x;
-  r.dir_y = ray.direction.y;
-  r.dir_z = ray.direction.z;
-  r.tnear = 0.0f;
-  r.tfar = ray.tmax;
-  r.time = 0.0f;
-  r.mask = 0xFFFFFFFFu;
-  r.id = 0;
-  r.flags = 0;
-}
-}  // namespace detail
-
 // Inline: these sit in the innermost loops, where a call into another object file shows.
 inline bool RayScene::intersect(const Ray& ray, Hit* hit) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRayHit rh;
-  detail::fill_ray(ray, rh.ray);
-  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  detail::fill_ray_hit(ray, rh);
   rtcIntersect1(handle_, &context, &rh);
-  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
-  hit->t = rh.ray.tfar;
-  hit->object = rh.hit.geomID;
-  hit->triangle = rh.hit.primID;
-  hit->b1 = rh.hit.u;
-  hit->b2 = rh.hit.v;
-  return true;
+  return detail::read_hit(rh, hit);
 }
 
 inline bool RayScene::occluded(const Ray& ray) const {
