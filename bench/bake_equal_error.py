@@ -16,7 +16,6 @@ comparable within one run.
 """
 
 import argparse
-import array
 import glob
 import json
 import math
@@ -30,14 +29,6 @@ import bake_scene  # noqa: E402
 import bake_vs_cycles as bvc  # noqa: E402
 from report import fmt, load_avg, machine, table  # noqa: E402
 
-
-def read_f32(path):
-    vals = array.array("f")
-    with open(path, "rb") as f:
-        vals.frombytes(f.read())
-    if sys.byteorder != "little":
-        vals.byteswap()
-    return list(vals)
 
 
 def main():
@@ -55,13 +46,13 @@ def main():
     runs = sorted(glob.glob(os.path.join(cdir, f"texture_r{a.resolution}_s256_run*.json")))
     if not os.path.exists(ref_path) or not runs:
         sys.exit(f"bake_equal_error.py: run bench/bake_vs_cycles.py first (no {ref_path} or 256-sample runs)")
-    ref = read_f32(ref_path)
+    ref = bvc.read_f32(ref_path)
     mask = bvc.Floor.texel_mask(a.resolution)
     cycles_rmse, cycles_cpu = [], []
     for r in runs:
         with open(r) as f:
             info = json.load(f)
-        cycles_rmse.append(bvc.errors(read_f32(r[:-5] + ".f32"), ref, mask)[0])
+        cycles_rmse.append(bvc.errors(bvc.read_f32(r[:-5] + ".f32"), ref, mask)[0])
         cycles_cpu.append(info["cpu_seconds"])
     target = sum(cycles_rmse) / len(cycles_rmse)
     c_cpu = min(cycles_cpu)

@@ -125,6 +125,16 @@ def run_measured(cmd, cwd=None):
                 wall, ru.ru_utime + ru.ru_stime, ru.ru_maxrss / 1024)
 
 
+def read_f32(path):
+    """A raw little-endian float32 file (the Cycles bake script's texture values) as a list."""
+    vals = array.array("f")
+    with open(path, "rb") as f:
+        vals.frombytes(f.read())
+    if sys.byteorder != "little":
+        vals.byteswap()
+    return list(vals)
+
+
 def sha256(path):
     with open(path, "rb") as f:
         return hashlib.sha256(f.read()).hexdigest()
@@ -231,12 +241,7 @@ class Cycles:
             with open(prefix + ".csv") as f:
                 vals, dup = floor_values_from_rows(csv.DictReader(f), prefix, "ao", normal=False)
         else:
-            vals = array.array("f")
-            with open(prefix + ".f32", "rb") as f:
-                vals.frombytes(f.read())
-            if sys.byteorder != "little":
-                vals.byteswap()
-            vals = list(vals)
+            vals = read_f32(prefix + ".f32")
         info["values"] = vals
         return info
 
