@@ -5,6 +5,8 @@
 #include <cmath>
 #include <string>
 
+#include "obscurance/nondiffuse.h"
+
 namespace obscura::testing {
 
 // Under a parallel plane at height h, a cosine-distributed ray at cos(theta) = mu meets the plane
@@ -39,6 +41,22 @@ inline double sphere_obscurance(const std::string& rho, double radius, double dm
   const double b = dmax / (2.0 * radius);
   const double hit_part = rho == "sqrt" ? 0.8 * b * b : 0.0;
   return r * hit_part + (1 - b * b) * open;
+}
+
+// A diffuse floor (reflectivity `r`, or 1 without colour bleeding) under a mirror ceiling at
+// height h (issue 4): a ray at cos(theta) = mu meets the mirror at h / mu and, reflected, the
+// floor at 2h / mu. Policy (b) sums the segments: the diffuse formula for a plane at height 2h.
+// Policy (a) keeps rho of the first segment (the second is as long, so it always reaches the
+// floor): the formula at height h. Policy (c): every ray gives the open value. The ambient
+// occlusion beside it is the same with rho "step", r = 1 and open = 1.
+inline double mirror_ceiling_obscurance(NonDiffusePolicy policy, const std::string& rho, double h, double dmax, double r,
+                                        double open) {
+  switch (policy) {
+    case NonDiffusePolicy::kReflectSum: return plane_obscurance(rho, 2 * h, dmax, r, open);
+    case NonDiffusePolicy::kReflectDistance: return plane_obscurance(rho, h, dmax, r, open);
+    case NonDiffusePolicy::kAmbient: return open;
+  }
+  return 0;
 }
 
 }  // namespace obscura::testing

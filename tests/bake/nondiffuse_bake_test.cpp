@@ -1,0 +1,183 @@
+// Bakes of a diffuse floor under a mirror ceiling against the closed forms of issue 4
+// (support/closed_forms.h, mirror_ceiling_obscurance), crossed over every bake target (vertex,
+// patch, atlas), every non-diffuse policy, colour bleeding on and off, with --ao, and adaptive:
+// mirror hits must be followed by every target as ObscuranceEstimator::estimate follows them.
+// Every baked element of the floor has the same expected W, and each is an independently
+// randomised estimate, so the elements are replicas: tolerances come from their spread
+// (support/replicas.h), which is the real error of the default Sobol' sampler.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "accel/embree_device.h"
+#include "accel/ray_scene.h"
+#include "bake/bake_elements.h"
+#include "bake/bake_job.h"
+#include "bake/baker.h"
+#include "geometry/primitives.h"
+#include "support/closed_forms.h"
+#include "support/replicas.h"
+
+namespace obscura {
+namespace {
+
+constexpr float kHalf = 100.0f;  // planes this wide are infinite for rays limited to dmax
+constexpr float kH = 0.25f, kDmax = 1.25f;
+const Rgb kFloorR(0.8f, 0.5f, 0.2f), kRave(0.3f, 0.45f, 0.6f);
+
+// An n x n vertex grid over [-s, s]^2 at y = 0 facing up.
+TriangleMesh floor_grid(int n, float s) {
+  TriangleMesh m;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) m.positions.push_back({-s + 2 * s * j / (n - 1), 0, -s + 2 * s * i / (n - 1)});
+  for (int i = 0; i + 1 < n; ++i) {
+    for (int j = 0; j + 1 < n; ++j) {
+      const uint32_t a = i * n + j, b = a + 1, c = a + n, d = c + 1;
+      m.indices.insert(m.indices.end(), {a, c, b, b, c, d});  // cross(+z, +x) = +y
+    }
+  }
+  return m;
+}
+
+// The mirror ceiling facing down at kH; the baked floor, [-s, s]^2 at y = 0 facing up; and four
+// quads of the same diffuse material that continue it to +-kHalf, where the reflected rays land.
+Scene mirror_ceiling_over_floor(float s) {
+  Scene scene;
+  scene.source = "test:mirror-ceiling";
+  Material mirror;
+  mirror.name = "mirror";
+  mirror.diffuse = 0;
+  mirror.specular = 1;
+  const uint32_t m = scene.add_material(mirror);
+  scene.objects.push_back({"ceiling", make_quad({-kHalf, kH, -kHalf}, {2 * kHalf, 0, 0}, {0, 0, 2 * kHalf}), m});
+  Material floor;
+  floor.name = "floor";
+  floor.color = kFloorR;
+  const uint32_t f = scene.add_material(floor);
+  scene.objects.push_back({"floor", floor_grid(9, s), f});
+  // make_quad(corner, u, v) faces cross(u, v): (+z, +x) faces up.
+  auto surround = [&](const char* name, float x0, float x1, float z0, float z1) {
+    scene.objects.push_back({name, make_quad({x0, 0, z0}, {0, 0, z1 - z0}, {x1 - x0, 0, 0}), f});
+  };
+  surround("left", -kHalf, -s, -kHalf, kHalf);
+  surround("right", s, kHalf, -kHalf, kHalf);
+  surround("near", -s, s, -kHalf, -s);
+  surround("far", -s, s, s, kHalf);
+  return scene;
+}
+
+struct Case {
+  BakeTarget target;
+  NonDiffusePolicy policy;
+  bool color_bleeding;
+  bool adaptive;
+};
+
+std::string case_name(const Case& c) {
+  std::string name = std::string(bake_target_name(c.target)) + "_" + nondiffuse_policy_name(c.policy);
+  for (char& ch : name)
+    if (ch == '-') ch = '_';
+  return name + (c.color_bleeding ? "_cb" : "") + (c.adaptive ? "_adaptive" : "");
+}
+
+struct Baked {
+  BakeElements elements;
+  BakeValues values;
+};
+
+Baked bake(const Scene& scene, const Case& c, bool ao) {
+  BakeSettings settings;
+  settings.target = c.target;
+  settings.objects = {"floor"};
+  settings.ao = ao;
+  settings.rays = c.target == BakeTarget::Atlas ? 1024 : 2048;
+  settings.patch_size = 0.2f;
+  settings.atlas.resolution = 24;
+  if (c.adaptive) {
+    settings.rays = 64;
+    settings.target_error = 0.004f;
+    settings.max_rays = 4096;
+  }
+  ObscuranceSettings obscurance;
+  obscurance.dmax = kDmax;
+  obscurance.average_reflectivity = kRave;
+  obscurance.color_bleeding = c.color_bleeding;
+  obscurance.nondiffuse = nondiffuse_policy_name(c.policy);
+  RenderSettings render;
+  render.sampler = "sobol";  // the bake's default
+  render.seed = 3;
+  EmbreeDevice device;
+  const RayScene rs(device, scene);
+  Warnings warnings;
+  Baked out;
+  out.elements = make_bake_elements(scene, settings, warnings);
+  const Baker baker(rs, out.elements, settings, obscurance, render);
+  run_bake(baker, out.values, BakeJobOptions{}, nullptr);
+  return out;
+}
+
+class MirrorCeilingBake : public ::testing::TestWithParam<Case> {};
+
+TEST_P(MirrorCeilingBake, MatchesClosedForm) {
+  const Case c = GetParam();
+  const Scene scene = mirror_ceiling_over_floor(0.4f);
+  const Baked b = bake(scene, c, true);
+  const size_t n = b.values.size();
+  ASSERT_GT(n, 40u);
+  // Deterministic error: the ray offsets (accel offset_scale, 1e-5 + 8e-6 |p|, under 2e-5 where
+  // these rays start) lower the floor's points and the reflected rays' origins by up to 2e-5 each,
+  // which is the closed form at a ceiling up to 2e-5 lower; plus float rounding.
+  const auto allowance = [&](const std::string& rho, double r, double open) {
+    return std::fabs(testing::mirror_ceiling_obscurance(c.policy, rho, kH - 2e-5, kDmax, r, open) -
+                     testing::mirror_ceiling_obscurance(c.policy, rho, kH, kDmax, r, open)) + 1e-6;
+  };
+  for (int ch = 0; ch < 3; ++ch) {
+    const double open = c.color_bleeding ? kRave[ch] : 1.0, r = c.color_bleeding ? kFloorR[ch] : 1.0;
+    const double exact = testing::mirror_ceiling_obscurance(c.policy, "sqrt", kH, kDmax, r, open);
+    const double slack = allowance("sqrt", r, open);
+    std::vector<double> w(n);
+    for (size_t i = 0; i < n; ++i) {
+      ASSERT_EQ(b.values.valid[i], 1) << "element " << i;
+      w[i] = b.values.obscurance[i][ch];
+    }
+    EXPECT_TRUE(testing::mean_matches(w, exact, slack)) << "channel " << ch;
+    EXPECT_TRUE(testing::each_matches(w, exact, slack)) << "channel " << ch;
+    EXPECT_LT(testing::mean_tolerance(w, slack), 0.005 * exact) << "a 1 % bias must fail";
+  }
+  const double ao_exact = testing::mirror_ceiling_obscurance(c.policy, "step", kH, kDmax, 1, 1);
+  const double ao_slack = allowance("step", 1, 1);
+  std::vector<double> ao(b.values.ao.begin(), b.values.ao.end());
+  EXPECT_TRUE(testing::mean_matches(ao, ao_exact, ao_slack)) << "ao";
+  EXPECT_TRUE(testing::each_matches(ao, ao_exact, ao_slack)) << "ao";
+  EXPECT_LT(testing::mean_tolerance(ao, ao_slack), 0.005 * ao_exact) << "a 1 % bias of the ao must fail";
+  if (c.policy != NonDiffusePolicy::kAmbient && !c.adaptive) {
+    // Every ray that meets the mirror within dmax (1 - (h / dmax)^2 of them) is followed, for W
+    // and for the ao: about 1.96 rays per direction (plus the atlas's inside-geometry probes).
+    uint64_t rays = 0;
+    for (size_t i = 0; i < n; ++i) rays += b.values.rays[i];
+    const double directions = 2.0 * n * (c.target == BakeTarget::Atlas ? 1024 : 2048);
+    EXPECT_GT(double(rays), 1.5 * directions) << "mirror hits are followed";
+  }
+  // W does not depend on whether the ao was asked for.
+  const Baked without_ao = bake(scene, c, false);
+  for (size_t i = 0; i < n; ++i) ASSERT_EQ(without_ao.values.obscurance[i], b.values.obscurance[i]) << "element " << i;
+}
+
+std::vector<Case> cases() {
+  std::vector<Case> out;
+  for (BakeTarget t : {BakeTarget::Vertex, BakeTarget::Patch, BakeTarget::Atlas})
+    for (NonDiffusePolicy p :
+         {NonDiffusePolicy::kReflectDistance, NonDiffusePolicy::kReflectSum, NonDiffusePolicy::kAmbient})
+      for (bool cb : {false, true}) {
+        out.push_back({t, p, cb, false});
+        if (t != BakeTarget::Patch) out.push_back({t, p, cb, true});  // patches are never adaptive
+      }
+  return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(TargetsAndPolicies, MirrorCeilingBake, ::testing::ValuesIn(cases()),
+                         [](const ::testing::TestParamInfo<Case>& info) { return case_name(info.param); });
+
+}  // namespace
+}  // namespace obscura
