@@ -1,4 +1,5 @@
 list(APPEND OBSCURA_SOURCES
+  src/geometry/lobes.cpp
   src/geometry/primitives.cpp
   src/geometry/triangle_mesh.cpp
 )

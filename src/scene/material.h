@@ -7,6 +7,7 @@
 
 #include "core/rgb.h"
 #include "core/vec.h"
+#include "geometry/lobes.h"
 #include "image/texture.h"
 
 namespace obscura {
@@ -57,6 +58,7 @@ struct Material {
   }
   // The factor of the back side's obscurance (times tint and transmission colour).
   float back_obscurance_factor() const { return translucency.value_or(translucent); }
+  LobeFractions lobe_fractions() const { return {diffuse, specular, transparent, translucent}; }
   bool is_emissive() const { return !emission.is_black(); }
   bool is_purely_diffuse() const { return specular == 0 && transparent == 0 && translucent == 0; }
   bool has_inner_obscurance() const { return translucent > 0 && inner_dmax > 0; }
