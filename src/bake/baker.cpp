@@ -35,7 +35,9 @@ Baker::Baker(const RayScene& scene, const BakeElements& elements, const BakeSett
                                                      ambient_.average_reflectivity, nondiffuse_settings(obscurance));
   if (bake.ao && !ao_from_w_) {
     step_ = make_falloff("step");
-    ao_estimator_ = std::make_unique<ObscuranceEstimator>(scene, *step_, *sampler_, dmax_, false, Rgb(1.0f));
+    // The same non-diffuse policy as W, so that --ao equals W's step-rho, no-colour estimate.
+    ao_estimator_ = std::make_unique<ObscuranceEstimator>(scene, *step_, *sampler_, dmax_, false, Rgb(1.0f),
+                                                          nondiffuse_settings(obscurance));
   }
   if (bake.target_error) {
     adaptive_ = std::make_unique<AdaptiveObscuranceEstimator>(*estimator_);
@@ -57,6 +59,7 @@ ObscuranceEstimate Baker::estimate_patch(size_t index, uint32_t rays, float* ao)
   const uint32_t* tri = &mesh.indices[3 * size_t(e.triangle)];
   const std::vector<Vec3>& normals = normals_[e.object];
   double sum[3] = {0, 0, 0}, sum2[3] = {0, 0, 0}, ao_sum = 0;
+  uint32_t traced = 0;
   for (uint32_t j = 0; j < rays; ++j) {
     // A uniform point of the sub-triangle (the square-root warp), then its parent barycentrics.
     const Vec2 up = sampler_->get_2d(index, j, Dim::PixelFilter);
@@ -72,14 +75,15 @@ ObscuranceEstimate Baker::estimate_patch(size_t index, uint32_t rays, float* ao)
       if (len > 0) ns = dot(n, e.geometric_normal) < 0 ? n / -len : n / len;
     }
     const Vec3 dir = Frame(ns).to_world(cosine_hemisphere(sampler_->get_2d(index, j, Dim::Obscurance)));
-    const Rgb v = estimator_->ray_value(p, e.geometric_normal, dir);
-    if (ao && ao_estimator_) ao_sum += ao_estimator_->ray_value(p, e.geometric_normal, dir).r;
+    // Ray j of the patch, followed through mirrors and glass by the lobe choices of sample j.
+    const Rgb v = estimator_->ray_value(p, e.geometric_normal, dir, index, j, Dim::Obscurance, traced);
+    if (ao && ao_estimator_) ao_sum += ao_estimator_->ray_value(p, e.geometric_normal, dir, index, j, Dim::Obscurance, traced).r;
     for (int c = 0; c < 3; ++c) {
       sum[c] += v[c];
       sum2[c] += double(v[c]) * v[c];
     }
   }
-  ObscuranceEstimate out = ObscuranceEstimate::from_sums(sum, sum2, rays, ao && ao_estimator_ ? 2 * rays : rays);
+  ObscuranceEstimate out = ObscuranceEstimate::from_sums(sum, sum2, rays, traced);
   if (ao) *ao = ao_estimator_ ? static_cast<float>(ao_sum / rays) : out.w.r;
   return out;
 }

@@ -6,7 +6,7 @@
 
 #include "core/frame.h"
 #include "core/no_init.h"
-#include "geometry/dielectric.h"
+#include "geometry/lobes.h"
 #include "sampling/warp.h"
 
 namespace obscura {
@@ -68,34 +68,31 @@ Rgb ObscuranceEstimator::follow(Ray ray, Hit hit, uint64_t element, uint32_t ind
     const float total = travelled + hit.t;
     const SurfacePoint sp = scene_.surface(ray, hit);
     const Material& m = scene_.material(sp.material);
+    const float d = policy == NonDiffusePolicy::kReflectDistance ? first : total;
+    // A diffuse surface is an occluder without a choice: R(Q) (or 1) times rho.
+    if (m.is_purely_diffuse()) return weight * (color_bleeding_ ? m.diffuse_reflectivity(sp.uv) : Rgb(1.0f)) * rho(d);
+    LobeFractions lobes = m.lobe_fractions();
     // Without colour bleeding every opaque hit is an occluder, whatever its albedo: the absorbed
     // remainder counts as diffuse.
-    const float diffuse = color_bleeding_ ? m.diffuse : 1.0f - (m.specular + m.transparent + m.translucent);
-    const uint32_t dim = dimension + Dim::LobeChoice + event * Dim::kDimsPerBounce;
-    float u = m.is_purely_diffuse() ? 0.0f : sampler_.get_1d(element, index, dim);
-    if ((u -= diffuse) < 0) {
-      const float d = policy == NonDiffusePolicy::kReflectDistance ? first : total;
-      const Rgb r = color_bleeding_ ? m.tint(sp.uv) : Rgb(1.0f);
-      return weight * r * rho(d);
-    }
+    if (!color_bleeding_) lobes.diffuse = 1.0f - (lobes.specular + lobes.transparent + lobes.translucent);
+    const uint32_t bounce = dimension + event * Dim::kDimsPerBounce;
     Vec3 dir;
-    if ((u -= m.specular) < 0) {
-      if (policy == NonDiffusePolicy::kAmbient) return weight * open_value_;
-      dir = reflect(-ray.direction, sp.shading_normal);
-      if (color_bleeding_) weight *= m.specular_color;
-    } else if ((u -= m.transparent) < 0) {
-      if (policy == NonDiffusePolicy::kAmbient) return weight * open_value_;
-      // Entering through the front face goes from air (1) into the material (ior).
-      const Vec3 wo = -ray.direction;
-      const float eta = sp.front_face ? m.ior : 1.0f / m.ior;
-      const float fresnel = fresnel_dielectric(dot(wo, sp.shading_normal), eta);
-      const float u_fresnel = sampler_.get_1d(element, index, dimension + Dim::RussianRoulette + event * Dim::kDimsPerBounce);
-      if (u_fresnel < fresnel || !refract(wo, sp.shading_normal, eta, &dir)) dir = reflect(wo, sp.shading_normal);
-      if (color_bleeding_) weight *= m.transmission_color;
-    } else if ((u -= m.translucent) < 0) {
-      return weight * open_value_ * nondiffuse_.translucent_occluder;  // rho = 1
-    } else {
-      return Rgb(0.0f);  // absorbed
+    switch (choose_lobe(lobes, sampler_.get_1d(element, index, bounce + Dim::LobeChoice))) {
+      case Lobe::kDiffuse: return weight * (color_bleeding_ ? m.tint(sp.uv) : Rgb(1.0f)) * rho(d);
+      case Lobe::kSpecular:
+        if (policy == NonDiffusePolicy::kAmbient) return weight * open_value_;
+        dir = reflect(-ray.direction, sp.shading_normal);
+        if (color_bleeding_) weight *= m.specular_color;
+        break;
+      case Lobe::kTransparent:
+        if (policy == NonDiffusePolicy::kAmbient) return weight * open_value_;
+        dir = sample_dielectric(-ray.direction, sp.shading_normal, sp.front_face, m.ior,
+                                sampler_.get_1d(element, index, bounce + Dim::BsdfDirection))
+                  .direction;
+        if (color_bleeding_) weight *= m.transmission_color;
+        break;
+      case Lobe::kTranslucent: return weight * open_value_ * nondiffuse_.translucent_occluder;  // rho = 1
+      case Lobe::kAbsorbed: return Rgb(0.0f);
     }
     if (event + 1 >= nondiffuse_.max_events) return weight * open_value_;
     // (b) limits the whole path to dmax; (a) limits each segment to dmax and keeps rho(P-Q).
@@ -115,14 +112,19 @@ Rgb ObscuranceEstimator::reflectivity_at(const Ray& ray, const Hit& hit) const {
   return scene_.material(scene_.scene().objects[hit.object].material).diffuse_reflectivity(scene_.surface(ray, hit).uv);
 }
 
-Rgb ObscuranceEstimator::ray_value(Vec3 p, Vec3 ng, Vec3 dir) const {
+Rgb ObscuranceEstimator::ray_value(Vec3 p, Vec3 ng, Vec3 dir, uint64_t element, uint32_t index, uint32_t dimension,
+                                   uint32_t& traced) const {
   if (!(dot(dir, ng) > 0)) return Rgb(0.0f);
   const Ray ray{offset_origin(p, ng), dir, dmax_};
-  if (falloff_.is_step()) return scene_.occluded(ray) ? Rgb(0.0f) : open_value_;
+  ++traced;
+  // The same steps as one ray of estimate(): any-hit only where every occluder is opaque and diffuse.
+  if (falloff_.is_step() && !any_special_) return scene_.occluded(ray) ? Rgb(0.0f) : open_value_;
   Hit hit;
-  if (!scene_.intersect(ray, &hit)) return open_value_;
-  const float rho = falloff_(hit.t, dmax_);
-  return color_bleeding_ ? reflectivity_at(ray, hit) * rho : Rgb(rho);
+  const bool found = scene_.intersect(ray, &hit);
+  float distance = dmax_;
+  Rgb reflectivity;
+  const Outcome outcome = classify(ray, found, hit, element, index, dimension, traced, distance, reflectivity);
+  return value(outcome, outcome == kHit ? rho(distance) : 0.0f, reflectivity);
 }
 
 ObscuranceEstimator::Outcome ObscuranceEstimator::classify(const Ray& ray, bool found, const Hit& hit,

@@ -66,10 +66,13 @@ class ObscuranceEstimator {
   void estimate_many(const ObscuranceQuery* queries, size_t count, uint32_t dimension, ObscuranceEstimate* out,
                      ObscuranceScratch& scratch) const;
 
-  // What one ray leaving `p` in direction `dir` contributes to the mean estimate() takes: the
-  // open value, rho(d) (times R(Q) with colour bleeding), or 0 when `dir` is below `ng` or, for
-  // step rho, anything is hit. For estimators whose ray origins vary (patches: eq. 3.6 over an area).
-  Rgb ray_value(Vec3 p, Vec3 ng, Vec3 dir) const;
+  // What ray `index` of element `element` leaving `p` in direction `dir` contributes to the mean
+  // estimate() takes, by the same steps as each of estimate()'s rays: the open value, rho(d)
+  // (times R(Q) with colour bleeding), the followed value of a mirror, glass or translucent hit
+  // (its lobe choices from `element`, `index` and `dimension`, as in estimate()), or 0 when `dir`
+  // is below `ng`. Adds the rays it traces to `traced`. For estimators whose ray origins vary
+  // (patches: eq. 3.6 over an area).
+  Rgb ray_value(Vec3 p, Vec3 ng, Vec3 dir, uint64_t element, uint32_t index, uint32_t dimension, uint32_t& traced) const;
 
   float dmax() const { return dmax_; }
   bool color_bleeding() const { return color_bleeding_; }
