@@ -6,9 +6,10 @@
 
 #include "core/frame.h"
 #include "core/json_values.h"
-#include "geometry/dielectric.h"
+#include "geometry/lobes.h"
 #include "sampling/distribution.h"
 #include "sampling/hash.h"
+#include "sampling/sampler.h"
 #include "sampling/warp.h"
 
 namespace obscura {
@@ -61,25 +62,30 @@ LightShotAmbient shoot_from_lights(const RayScene& scene, uint32_t paths, uint64
   const uint32_t vpls = std::min(vpl_count, out.paths);
   for (uint32_t k = 0; k < out.paths; ++k) {
     const uint64_t path_key = hash_combine(seed, k);
-    auto u1 = [&](uint32_t bounce, uint32_t dim) { return hash_to_float(hash_combine(path_key, bounce * 16 + dim)); };
-    auto u2 = [&](uint32_t bounce, uint32_t dim) { return Vec2(u1(bounce, dim), u1(bounce, dim + 1)); };
+    // The sampler's named dimensions per bounce (sampling/sampler.h), each with a 1-D stream
+    // apart from its 2-D pair, as Sampler::get_1d and get_2d: three hashed numbers per dimension.
+    auto slot = [&](uint32_t bounce, uint32_t dim, uint32_t stream) {
+      return hash_to_float(hash_combine(path_key, (bounce * Dim::kDimsPerBounce + dim) * 3 + stream));
+    };
+    auto u1 = [&](uint32_t bounce, uint32_t dim) { return slot(bounce, dim, 2); };
+    auto u2 = [&](uint32_t bounce, uint32_t dim) { return Vec2(slot(bounce, dim, 0), slot(bounce, dim, 1)); };
     float pmf = 0;
-    const Source& src = sources[choose.sample(u1(0, 0), &pmf)];
+    const Source& src = sources[choose.sample(u1(0, Dim::LightSelect), &pmf)];
     Ray ray;
     Rgb w;
     if (src.kind == Source::kArea) {
-      const LightPointSample ls = lights.sample_area(u1(0, 1), u2(0, 2));
-      const Vec3 dir = Frame(ls.normal).to_world(cosine_hemisphere(u2(0, 4)));
+      const LightPointSample ls = lights.sample_area(u1(0, Dim::LightPoint), u2(0, Dim::LightPoint));
+      const Vec3 dir = Frame(ls.normal).to_world(cosine_hemisphere(u2(0, Dim::BsdfDirection)));
       ray = spawn_ray(ls.point, ls.normal, dir);
       w = ls.emission / (ls.pdf_area * pmf);  // Le A / pmf: flux / pi
     } else if (src.kind == Source::kPoint) {
       const PointLight& p = s.point_lights[src.index];
-      ray = Ray{p.position, uniform_sphere(u2(0, 2))};
+      ray = Ray{p.position, uniform_sphere(u2(0, Dim::BsdfDirection))};
       w = p.intensity * (4.0f / pmf);
     } else {
       const DirectionalLight& d = s.directional_lights[src.index];
       const Frame frame(d.direction);
-      const Vec2 disk = u2(0, 2);
+      const Vec2 disk = u2(0, Dim::LightPoint);
       const float rr = radius * std::sqrt(disk.x), phi = 2 * 3.14159265f * disk.y;
       const Vec3 origin = bounds.center() - d.direction * (2 * radius) +
                           frame.to_world(Vec3(rr * std::cos(phi), rr * std::sin(phi), 0));
@@ -107,31 +113,31 @@ LightShotAmbient shoot_from_lights(const RayScene& scene, uint32_t paths, uint64
       if (bounce == 1 && k < vpls && !rd.is_black())
         out.vpls.push_back({sp.position, sp.shading_normal, w * rd / float(vpls)});
       // One lobe by its fraction; Russian roulette by the lobe's colour.
-      float u = u1(bounce, 0);
       const Rgb tint = m.tint(sp.uv);
       Vec3 dir, ng = sp.geometric_normal;
       Rgb lobe;
-      if ((u -= m.diffuse) < 0) {
-        dir = Frame(sp.shading_normal).to_world(cosine_hemisphere(u2(bounce, 1)));
-        lobe = tint;
-      } else if ((u -= m.specular) < 0) {
-        dir = reflect(-ray.direction, sp.shading_normal);
-        lobe = m.specular_color;
-      } else if ((u -= m.transparent) < 0) {
-        const Vec3 wo = -ray.direction;
-        const float eta = sp.front_face ? m.ior : 1.0f / m.ior;
-        if (u1(bounce, 3) < fresnel_dielectric(dot(wo, sp.shading_normal), eta) ||
-            !refract(wo, sp.shading_normal, eta, &dir))
-          dir = reflect(wo, sp.shading_normal);
-        lobe = m.transmission_color;
-      } else if ((u -= m.translucent) < 0) {
-        dir = Frame(-sp.shading_normal).to_world(cosine_hemisphere(u2(bounce, 1)));
-        lobe = tint * m.transmission_color;
-      } else {
-        break;  // absorbed
+      switch (choose_lobe(m.lobe_fractions(), u1(bounce, Dim::LobeChoice))) {
+        case Lobe::kDiffuse:
+          dir = Frame(sp.shading_normal).to_world(cosine_hemisphere(u2(bounce, Dim::BsdfDirection)));
+          lobe = tint;
+          break;
+        case Lobe::kSpecular:
+          dir = reflect(-ray.direction, sp.shading_normal);
+          lobe = m.specular_color;
+          break;
+        case Lobe::kTransparent:
+          dir = sample_dielectric(-ray.direction, sp.shading_normal, sp.front_face, m.ior, u1(bounce, Dim::BsdfDirection))
+                    .direction;
+          lobe = m.transmission_color;
+          break;
+        case Lobe::kTranslucent:
+          dir = Frame(-sp.shading_normal).to_world(cosine_hemisphere(u2(bounce, Dim::BsdfDirection)));
+          lobe = tint * m.transmission_color;
+          break;
+        case Lobe::kAbsorbed: lobe = Rgb(0.0f); break;
       }
       const float q = std::min(1.0f, lobe.max_component());
-      if (!(q > 0) || u1(bounce, 5) >= q) break;
+      if (!(q > 0) || u1(bounce, Dim::RussianRoulette) >= q) break;
       w = w * lobe / q;
       ray = spawn_ray(sp.position, ng, dir);
       ++out.rays;

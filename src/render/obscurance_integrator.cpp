@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "geometry/dielectric.h"
+#include "geometry/lobes.h"
 #include "obscurance/inner_obscurance.h"
 #include "render/pixel_obscurance_cache.h"
 #include "sampling/hash.h"
@@ -210,23 +210,20 @@ void ObscuranceIntegrator::trace_path(const CameraSample& cs, uint32_t index, Rg
     aovs[kFinal] += throughput * light;
     if (!primary) aovs[kSpecular] += throughput * light;
 
-    // One continuation ray: a non-diffuse lobe chosen by its fraction, so rays do not multiply.
-    const float non_diffuse = m.specular + m.transparent;
-    if (non_diffuse <= 0) break;
+    // One continuation ray: a mirror or glass lobe chosen by its share of their sum, weighted by
+    // the sum, so rays do not multiply (the diffuse and translucent lobes were estimated above).
+    const LobeFractions delta{0, m.specular, m.transparent, 0};
+    if (!(delta.sum() > 0)) break;
     const Vec3 wo = -ray.direction;
-    const float u_lobe = pixel_sampler_->get_1d(pixel, sample, dim + Dim::LobeChoice) * non_diffuse;
     Vec3 dir;
-    if (u_lobe < m.specular) {
+    if (choose_lobe_scaled(delta, pixel_sampler_->get_1d(pixel, sample, dim + Dim::LobeChoice)) == Lobe::kSpecular) {
       dir = reflect(wo, sp.shading_normal);
-      throughput *= m.specular_color * non_diffuse;
+      throughput *= m.specular_color * delta.sum();
     } else {
-      // Entering through the front face goes from air (1) into the material (ior).
-      const float eta = sp.front_face ? m.ior : 1.0f / m.ior;
-      const float cos_i = dot(wo, sp.shading_normal);
-      const float fresnel = fresnel_dielectric(cos_i, eta);
-      const float u_fresnel = pixel_sampler_->get_1d(pixel, sample, dim + Dim::RussianRoulette);
-      if (u_fresnel < fresnel || !refract(wo, sp.shading_normal, eta, &dir)) dir = reflect(wo, sp.shading_normal);
-      throughput *= m.transmission_color * non_diffuse;
+      dir = sample_dielectric(wo, sp.shading_normal, sp.front_face, m.ior,
+                              pixel_sampler_->get_1d(pixel, sample, dim + Dim::BsdfDirection))
+                .direction;
+      throughput *= m.transmission_color * delta.sum();
     }
     if (throughput.is_black()) break;
     ray = spawn_ray(sp.position, sp.geometric_normal, dir);

@@ -3,7 +3,7 @@
 #include <algorithm>
 
 #include "core/frame.h"
-#include "geometry/dielectric.h"
+#include "geometry/lobes.h"
 #include "sampling/warp.h"
 
 namespace obscura {
@@ -44,13 +44,13 @@ void PathTracer::trace(const Ray& camera_ray, uint64_t pixel, uint32_t sample, R
     if (!m.two_sided && !sp.front_face) break;  // one-sided materials are black from behind
     const uint32_t dim = depth * Dim::kDimsPerBounce;
     // Choose one lobe with probability equal to its fraction; the fraction then cancels.
-    const float u_lobe = sampler_->get_1d(pixel, sample, dim + Dim::LobeChoice);
+    const Lobe lobe = choose_lobe(m.lobe_fractions(), sampler_->get_1d(pixel, sample, dim + Dim::LobeChoice));
     const Vec3 wo = -ray.direction;
-    const Rgb tint = m.tint(sp.uv);
     Vec3 dir;
     Rgb albedo;
-    if (u_lobe < m.diffuse + m.translucent) {
-      const bool transmit = u_lobe >= m.diffuse;
+    if (lobe == Lobe::kDiffuse || lobe == Lobe::kTranslucent) {
+      const bool transmit = lobe == Lobe::kTranslucent;
+      const Rgb tint = m.tint(sp.uv);
       albedo = transmit ? tint * m.transmission_color : tint;
       const Vec3 ng = transmit ? -sp.geometric_normal : sp.geometric_normal;
       const Vec3 ns = transmit ? -sp.shading_normal : sp.shading_normal;
@@ -62,16 +62,15 @@ void PathTracer::trace(const Ray& camera_ray, uint64_t pixel, uint32_t sample, R
       if (dot(dir, ng) <= 0) break;  // below the true surface: the shading normal lied
       bsdf_pdf = local.z * kInvPi;
       delta_bounce = false;
-    } else if (u_lobe < m.diffuse + m.translucent + m.specular) {
+    } else if (lobe == Lobe::kSpecular) {
       albedo = m.specular_color;
       dir = reflect(wo, sp.shading_normal);
       delta_bounce = true;
-    } else if (u_lobe < m.diffuse + m.translucent + m.specular + m.transparent) {
+    } else if (lobe == Lobe::kTransparent) {
       albedo = m.transmission_color;
-      const float eta = sp.front_face ? m.ior : 1.0f / m.ior;
-      const float fresnel = fresnel_dielectric(dot(wo, sp.shading_normal), eta);
-      const float u_fresnel = sampler_->get_1d(pixel, sample, dim + Dim::BsdfDirection);
-      if (u_fresnel < fresnel || !refract(wo, sp.shading_normal, eta, &dir)) dir = reflect(wo, sp.shading_normal);
+      dir = sample_dielectric(wo, sp.shading_normal, sp.front_face, m.ior,
+                              sampler_->get_1d(pixel, sample, dim + Dim::BsdfDirection))
+                .direction;
       delta_bounce = true;
     } else {
       break;  // absorbed
