@@ -16,6 +16,7 @@
 #include "geometry/primitives.h"
 #include "support/analytic_scenes.h"
 #include "support/closed_forms.h"
+#include "support/replicas.h"
 
 namespace obscura {
 namespace {
@@ -52,13 +53,20 @@ TEST(AtlasBake, FloorTexelsUnderPlaneMatchClosedForm) {
   obscurance.average_reflectivity = rave;
   const Baked b = bake(scene, settings, obscurance);
   ASSERT_GT(b.values.size(), 1000u);
-  // Thousands of comparisons: 5.5 standard errors each keeps false alarms below 1e-3 overall.
-  for (size_t i = 0; i < b.values.size(); ++i) {
-    ASSERT_EQ(b.values.valid[i], 1) << "texel " << i;
-    for (int ch = 0; ch < 3; ++ch) {
-      const double exact = testing::plane_obscurance("sqrt", h, dmax, plane_r[ch], rave[ch]);
-      ASSERT_NEAR(b.values.obscurance[i][ch], exact, 5.5 * b.values.std_error[i][ch] + 1e-6) << "texel " << i;
-    }
+  // Every texel has the same expected W and its own randomisation of the (default Halton)
+  // sampler, so the texels are replicas: their spread is the real error (support/replicas.h),
+  // about 100x below the sample-variance standard error.
+  for (size_t i = 0; i < b.values.size(); ++i) ASSERT_EQ(b.values.valid[i], 1) << "texel " << i;
+  for (int ch = 0; ch < 3; ++ch) {
+    const double exact = testing::plane_obscurance("sqrt", h, dmax, plane_r[ch], rave[ch]);
+    // The ray origins sit up to 1.6e-5 above the floor (accel offset_scale): the plane that much nearer.
+    const double allowance =
+        std::fabs(testing::plane_obscurance("sqrt", h - 1.6e-5, dmax, plane_r[ch], rave[ch]) - exact) + 1e-6;
+    std::vector<double> w;
+    for (const Rgb& v : b.values.obscurance) w.push_back(v[ch]);
+    EXPECT_TRUE(testing::mean_matches(w, exact, allowance)) << "channel " << ch;
+    EXPECT_TRUE(testing::each_matches(w, exact, allowance)) << "channel " << ch;
+    EXPECT_LT(testing::mean_tolerance(w, allowance), 0.002 * exact) << "a 0.4 % bias must fail";
   }
 }
 

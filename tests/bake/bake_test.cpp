@@ -1,7 +1,9 @@
 // Bakes against closed forms (a floor under a parallel plane, the inside of a sphere), and the
 // properties a production baker needs: the same result on any thread count, a resumed bake equal
 // to an uninterrupted one, patches that follow their triangles, clean handling of bad meshes.
-// Tolerances are standard errors as the estimator reports them, as in the estimator's tests.
+// Closed-form tolerances: where every element has the same expected W (the floor), the elements
+// are independent replicas and their spread is the real error whatever the sampler
+// (support/replicas.h); the random sampler's own standard error elsewhere.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -22,6 +24,7 @@
 #include "scene/builtin_scenes.h"
 #include "support/analytic_scenes.h"
 #include "support/closed_forms.h"
+#include "support/replicas.h"
 
 namespace obscura {
 namespace {
@@ -70,7 +73,9 @@ Scene floor_under_plane(float h, Rgb plane_r) {
 
 constexpr double kSigmas = 4.5;
 
-// Every floor element's W against the closed form, within kSigmas of its own standard error.
+// Every floor element's W against the closed form. The elements have the same expected W and
+// are independently randomised, so their spread gives the tolerance (the sample-variance
+// standard error overstates the structured samplers' error about 100x).
 void expect_plane_closed_form(const std::string& target, const std::string& sampler) {
   const float h = 0.5f, dmax = 1.25f;
   const Rgb plane_r(0.8f, 0.4f, 0.2f), rave(0.3f, 0.5f, 0.7f);
@@ -86,18 +91,21 @@ void expect_plane_closed_form(const std::string& target, const std::string& samp
   RenderSettings render;
   render.sampler = sampler;
   const Baked b = bake(scene, settings, obscurance, render);
-  size_t checked = 0;
-  for (size_t i = 0; i < b.elements.elements.size(); ++i) {
-    ASSERT_EQ(b.elements.elements[i].object, 1u) << "only the floor is baked";
-    for (int ch = 0; ch < 3; ++ch) {
-      const double exact = testing::plane_obscurance("sqrt", h, dmax, plane_r[ch], rave[ch]);
-      const double se = b.values.std_error[i][ch];
-      ASSERT_LT(se, 0.01) << "the test must be able to fail";
-      EXPECT_NEAR(b.values.obscurance[i][ch], exact, kSigmas * se + 1e-6) << target << " element " << i;
-    }
-    ++checked;
+  const size_t n = b.elements.elements.size();
+  ASSERT_GT(n, 40u);
+  for (size_t i = 0; i < n; ++i) ASSERT_EQ(b.elements.elements[i].object, 1u) << "only the floor is baked";
+  for (int ch = 0; ch < 3; ++ch) {
+    const double exact = testing::plane_obscurance("sqrt", h, dmax, plane_r[ch], rave[ch]);
+    // The ray origins sit up to 1.5e-5 above the floor (accel offset_scale): the plane that much nearer.
+    const double allowance =
+        std::fabs(testing::plane_obscurance("sqrt", h - 1.5e-5, dmax, plane_r[ch], rave[ch]) - exact) + 1e-6;
+    std::vector<double> w(n);
+    for (size_t i = 0; i < n; ++i) w[i] = b.values.obscurance[i][ch];
+    EXPECT_TRUE(testing::mean_matches(w, exact, allowance)) << target << " channel " << ch;
+    EXPECT_TRUE(testing::each_matches(w, exact, allowance)) << target << " channel " << ch;
+    const double power = sampler == "random" ? 0.01 : 0.002;  // a bias of 2 % (random) or 0.4 % fails
+    EXPECT_LT(testing::mean_tolerance(w, allowance), power * exact) << "the test must be able to fail";
   }
-  EXPECT_GT(checked, 40u);
 }
 
 TEST(VertexBake, FloorUnderPlaneMatchesClosedForm) { expect_plane_closed_form("vertex", "halton"); }

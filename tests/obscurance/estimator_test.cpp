@@ -1,9 +1,13 @@
 // The obscurance estimator against closed forms: a point under an infinite parallel plane, a
-// point on the inside of a sphere, and an open plane. Tolerances are 4.5 standard errors as the
-// estimator reports them (a false alarm rate below 1e-5 per comparison), plus, for the sphere, a
-// bound on the tessellation error derived below.
+// point on the inside of a sphere, and an open plane. Each closed form is compared with the mean
+// of 32 estimates by different elements, which are independent randomisations of every sampler
+// (support/replicas.h): their spread is the estimator's real error, 10-1000x below the
+// sample-variance standard error for the structured samplers. Tolerances are Student t quantiles
+// of it at a false-alarm rate of 1e-5 per comparison, plus, for the sphere, a bound on the
+// tessellation error derived below.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 
 #include "accel/embree_device.h"
@@ -13,13 +17,24 @@
 #include "sampling/sampler.h"
 #include "support/analytic_scenes.h"
 #include "support/closed_forms.h"
+#include "support/replicas.h"
 
 namespace obscura {
 namespace {
 
-constexpr double kSigmas = 4.5;
+constexpr int kReplicas = 32;
 
 using testing::plane_hit_integral;
+
+// W at (p, n) by kReplicas elements: per channel, kReplicas independent estimates.
+std::array<std::vector<double>, 3> replicate(const ObscuranceEstimator& est, Vec3 p, Vec3 n) {
+  std::array<std::vector<double>, 3> w;
+  for (int k = 0; k < kReplicas; ++k) {
+    const ObscuranceEstimate e = est.estimate(p, n, n, 1000 + k, Dim::Obscurance);
+    for (int ch = 0; ch < 3; ++ch) w[ch].push_back(e.w[ch]);
+  }
+  return w;
+}
 
 struct Case {
   std::string sampler, rho;
@@ -28,7 +43,7 @@ struct Case {
 
 class PlaneClosedForm : public ::testing::TestWithParam<Case> {};
 
-TEST_P(PlaneClosedForm, MatchesWithinStandardError) {
+TEST_P(PlaneClosedForm, MatchesWithinTheRealError) {
   const Case c = GetParam();
   const float h = 0.5f, dmax = 1.25f;
   const Rgb plane_r(0.8f, 0.4f, 0.2f), rave(0.3f, 0.5f, 0.7f);
@@ -36,20 +51,25 @@ TEST_P(PlaneClosedForm, MatchesWithinStandardError) {
   EmbreeDevice device;
   const RayScene rs(device, scene);
   const auto falloff = make_falloff(c.rho);
-  const uint32_t rays = 1 << 14;
+  const uint32_t rays = 4096;
   const auto sampler = make_sampler(c.sampler, rays, 7);
   const ObscuranceEstimator est(rs, *falloff, *sampler, dmax, c.color_bleeding, rave);
-  const ObscuranceEstimate e = est.estimate({0, 0, 0}, {0, 1, 0}, {0, 1, 0}, 42, Dim::Obscurance);
+  const std::array<std::vector<double>, 3> w = replicate(est, {0, 0, 0}, {0, 1, 0});
   const double a = h / dmax;
-  const Rgb se = e.standard_error();
+  // The ray origin sits offset_scale = 1e-5 above the point (accel/ray_scene.cpp): the closed
+  // form of a plane up to 1e-5 nearer, plus float rounding.
   for (int ch = 0; ch < 3; ++ch) {
     const double open = c.color_bleeding ? rave[ch] : 1.0;
     const double r = c.color_bleeding ? plane_r[ch] : 1.0;
     const double exact = a * a * open + r * plane_hit_integral(c.rho, a);
-    EXPECT_NEAR(e.w[ch], exact, kSigmas * se[ch] + 1e-6) << "channel " << ch;
-    EXPECT_LT(se[ch], 0.01) << "the test must be able to fail: standard error too large";
+    const double allowance = std::fabs(testing::plane_obscurance(c.rho, h - 1e-5, dmax, r, open) - exact) + 1e-6;
+    EXPECT_TRUE(testing::mean_matches(w[ch], exact, allowance)) << "channel " << ch;
+    // Power: every sampler but the two whose points are least even here (random, and systematic's
+    // few latitudes, see sampling/integration_test.cpp) must catch a 2 % bias.
+    const double power = c.sampler == "random" || c.sampler == "systematic" ? 0.05 : 0.01;
+    EXPECT_LT(testing::mean_tolerance(w[ch], allowance), power * exact) << "the test must be able to fail";
   }
-  EXPECT_EQ(e.rays, rays);
+  EXPECT_EQ(est.estimate({0, 0, 0}, {0, 1, 0}, {0, 1, 0}, 42, Dim::Obscurance).rays, rays);
 }
 
 std::vector<Case> all_cases() {
@@ -81,21 +101,33 @@ TEST(SphereClosedForm, SqrtAndStep) {
   Vec3 n = normalize(cross(p1 - p0, p2 - p0));
   ASSERT_LT(dot(n, p), 0) << "inward sphere must face the centre";
   // Tessellation: with 512 x 256 segments the facets deviate from the sphere by at most
-  // R (1 - cos(pi / 256)) = 7.5e-5 R, which moves b, and so W (|dW/db| <= 2b), by < 1e-4.
-  const double tessellation = 1e-4;
+  // R (1 - cos(pi / 256)) = 7.5e-5 R, which moves b, and so W (|dW/db| <= 2b), by < 1e-4. The ray
+  // origin sits offset_scale = 1.8e-5 off the facet, which shortens no chord by more than that:
+  // W moves by under 2e-5 more.
+  const double tessellation = 1.2e-4;
   for (const char* rho : {"sqrt", "step"}) {
     for (bool cb : {false, true}) {
       const auto falloff = make_falloff(rho);
-      const auto sampler = make_sampler("stratified", 1 << 14, 3);
+      const auto sampler = make_sampler("stratified", 4096, 3);
       const ObscuranceEstimator est(rs, *falloff, *sampler, dmax, cb, rave);
-      const ObscuranceEstimate e = est.estimate(p, n, n, 5, Dim::Obscurance);
+      const std::array<std::vector<double>, 3> w = replicate(est, p, n);
       for (int ch = 0; ch < 3; ++ch) {
         const double open = cb ? rave[ch] : 1.0, r = cb ? sphere_r[ch] : 1.0;
         const double exact = testing::sphere_obscurance(rho, radius, dmax, r, open);
-        EXPECT_NEAR(e.w[ch], exact, kSigmas * e.standard_error()[ch] + tessellation) << rho << " cb=" << cb;
+        EXPECT_TRUE(testing::mean_matches(w[ch], exact, tessellation)) << rho << " cb=" << cb;
+        EXPECT_LT(testing::mean_tolerance(w[ch], tessellation), 0.01 * exact) << "a 2 % bias must fail";
       }
     }
   }
+}
+
+// The t quantiles behind every replica tolerance, against printed tables.
+TEST(Replicas, StudentTQuantilesMatchTables) {
+  EXPECT_NEAR(testing::student_t_quantile(0.001, 15), 4.073, 1e-3);
+  EXPECT_NEAR(testing::student_t_quantile(0.01, 10), 3.169, 1e-3);
+  EXPECT_NEAR(testing::student_t_quantile(0.05, 30), 2.042, 1e-3);
+  EXPECT_NEAR(testing::student_t_quantile(1e-5, 1000000), 4.4172, 1e-3);  // the normal's
+  EXPECT_NEAR(testing::student_t_tail(2.042, 30), 0.025, 1e-4);
 }
 
 TEST(OpenPlane, NothingWithinDmaxGivesRaveOrOne) {

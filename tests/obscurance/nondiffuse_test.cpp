@@ -1,9 +1,13 @@
 // Obscurance rays meeting non-diffuse surfaces (dissertation 6.2.2-6.2.4) against closed forms:
 // a diffuse floor under a mirror ceiling for each policy, a mixed diffuse/mirror ceiling, a
 // translucent occluder, a fully transparent pane of index 1, alpha-cut cards, and the inner
-// obscurance of a translucent slab. Tolerances: 4.5 standard errors as the estimator reports them.
+// obscurance of a translucent slab. Each W is the mean of 32 estimates by different elements,
+// independent randomisations whatever the sampler (support/replicas.h), so the tolerances come
+// from their spread (Student t at 1e-5 false alarms per comparison), not from the sample-variance
+// standard error, which overstates the Halton sampler's error about 100x.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <memory>
 
@@ -14,11 +18,12 @@
 #include "obscurance/inner_obscurance.h"
 #include "sampling/sampler.h"
 #include "support/closed_forms.h"
+#include "support/replicas.h"
 
 namespace obscura {
 namespace {
 
-constexpr double kSigmas = 4.5;
+constexpr int kReplicas = 32;
 constexpr float kHalf = 100.0f;  // planes this wide are infinite for rays limited to dmax
 
 Material diffuse(const std::string& name, Rgb color) {
@@ -49,22 +54,48 @@ Scene ceiling_scene(float h, const Material& ceiling, std::optional<Rgb> floor) 
   return s;
 }
 
-ObscuranceEstimate estimate_at_origin(const Scene& scene, NonDiffuseSettings nd, bool cb, Rgb rave,
-                                      const std::string& sampler_name = "halton", const std::string& rho = "sqrt",
-                                      float dmax = 1.25f, uint32_t rays = 1 << 14) {
+// kReplicas estimates of W at the origin (normal +y), by elements 77, 78, ...
+struct Replicated {
+  ObscuranceEstimate first;  // element 77's estimate
+  std::array<std::vector<double>, 3> w;
+  uint64_t rays = 0, traced = 0;  // over all replicas
+};
+
+Replicated estimate_at_origin(const Scene& scene, NonDiffuseSettings nd, bool cb, Rgb rave,
+                              const std::string& sampler_name = "halton", const std::string& rho = "sqrt",
+                              float dmax = 1.25f, uint32_t rays = 4096) {
   EmbreeDevice device;
   const RayScene rs(device, scene);
   const auto falloff = make_falloff(rho);
   const auto sampler = make_sampler(sampler_name, rays, 11);
   const ObscuranceEstimator est(rs, *falloff, *sampler, dmax, cb, rave, nd);
-  return est.estimate({0, 0, 0}, {0, 1, 0}, {0, 1, 0}, 77, Dim::Obscurance);
+  Replicated out;
+  for (int k = 0; k < kReplicas; ++k) {
+    const ObscuranceEstimate e = est.estimate({0, 0, 0}, {0, 1, 0}, {0, 1, 0}, 77 + k, Dim::Obscurance);
+    if (k == 0) out.first = e;
+    out.rays += e.rays;
+    out.traced += e.traced;
+    for (int ch = 0; ch < 3; ++ch) out.w[ch].push_back(e.w[ch]);
+  }
+  return out;
 }
 
-void expect_w(const ObscuranceEstimate& e, Rgb exact, const std::string& what) {
-  const Rgb se = e.standard_error();
+// The ray offsets (accel offset_scale: 1e-5 + 8e-6 |p|, under 2e-5 within dmax of the origin)
+// bring every plane a ray meets up to `delta` nearer, `delta` the sum of the offsets on its
+// path: the deterministic error allowed is W's change between the closed form at the planes'
+// heights and at delta nearer (`w_at(shift)` gives the closed form with every height lowered by shift).
+template <typename ClosedForm>
+double offset_allowance(ClosedForm w_at, double delta) {
+  return std::fabs(w_at(delta) - w_at(0.0)) + 1e-6;
+}
+
+// The mean of the replicas matches `exact` per channel, and the tolerance is small enough that
+// a bias of 2 x `power` (relative) would fail.
+void expect_w(const Replicated& e, Rgb exact, Rgb allowance, const std::string& what, double power = 0.01) {
   for (int ch = 0; ch < 3; ++ch) {
-    EXPECT_NEAR(e.w[ch], exact[ch], kSigmas * se[ch] + 1e-6) << what << " channel " << ch;
-    EXPECT_LT(se[ch], 0.01) << what << ": standard error too large for the test to fail";
+    EXPECT_TRUE(testing::mean_matches(e.w[ch], exact[ch], allowance[ch])) << what << " channel " << ch;
+    EXPECT_LE(testing::mean_tolerance(e.w[ch], allowance[ch]), power * exact[ch] + 1e-6)
+        << what << ": tolerance too large for the test to fail";
   }
 }
 
@@ -84,25 +115,27 @@ TEST_P(MirrorCeiling, MatchesClosedForm) {
   const MirrorCase c = GetParam();
   const float h = 0.25f, dmax = 1.25f;
   const Rgb rf(0.8f, 0.5f, 0.2f), rave(0.3f, 0.45f, 0.6f);
-  const Scene scene = ceiling_scene(h, mirror(), rf);
-  NonDiffuseSettings nd;
-  nd.policy = c.policy;
-  const ObscuranceEstimate e = estimate_at_origin(scene, nd, c.color_bleeding, rave, c.sampler);
-  Rgb exact;
-  for (int ch = 0; ch < 3; ++ch) {
-    const double open = c.color_bleeding ? rave[ch] : 1.0, r = c.color_bleeding ? rf[ch] : 1.0;
-    switch (c.policy) {
-      case NonDiffusePolicy::kReflectSum: exact[ch] = float(testing::plane_obscurance("sqrt", 2 * h, dmax, r, open)); break;
-      case NonDiffusePolicy::kReflectDistance: exact[ch] = float(testing::plane_obscurance("sqrt", h, dmax, r, open)); break;
-      case NonDiffusePolicy::kAmbient: exact[ch] = float(open); break;
+  for (float floor_diffuse : {1.0f, 0.5f}) {  // 0.5: the rest absorbed, R = 0.5 Rf
+    Scene scene = ceiling_scene(h, mirror(), rf);
+    scene.materials[1].diffuse = floor_diffuse;
+    NonDiffuseSettings nd;
+    nd.policy = c.policy;
+    const Replicated e = estimate_at_origin(scene, nd, c.color_bleeding, rave, c.sampler);
+    Rgb exact, allowance;
+    for (int ch = 0; ch < 3; ++ch) {
+      const double open = c.color_bleeding ? rave[ch] : 1.0, r = c.color_bleeding ? floor_diffuse * rf[ch] : 1.0;
+      auto w_at = [&](double shift) { return testing::mirror_ceiling_obscurance(c.policy, "sqrt", h - shift, dmax, r, open); };
+      exact[ch] = float(w_at(0));
+      allowance[ch] = float(offset_allowance(w_at, 3e-5));  // the origin's and the mirror's offsets
     }
-  }
-  expect_w(e, exact, nondiffuse_policy_name(c.policy));
-  if (c.policy == NonDiffusePolicy::kAmbient) {
-    EXPECT_LT(e.variance.max_component(), 1e-10f) << "every ray gives Rave (up to rounding)";
-    EXPECT_LE(e.traced, e.rays) << "policy (c) traces no extra rays";
-  } else {
-    EXPECT_GT(e.traced, e.rays) << "mirror hits are followed";
+    const std::string what = std::string(nondiffuse_policy_name(c.policy)) + " floor diffuse " + std::to_string(floor_diffuse);
+    expect_w(e, exact, allowance, what, c.sampler == "random" ? 0.02 : 0.002);
+    if (c.policy == NonDiffusePolicy::kAmbient) {
+      EXPECT_LT(e.first.variance.max_component(), 1e-10f) << "every ray gives Rave (up to rounding)";
+      EXPECT_LE(e.first.traced, e.first.rays) << "policy (c) traces no extra rays";
+    } else {
+      EXPECT_GT(e.first.traced, e.first.rays) << "mirror hits are followed";
+    }
   }
   // The three policies must differ here, or the test could not tell them apart.
   const double b = testing::plane_obscurance("sqrt", 2 * h, dmax, 1, 1), a = testing::plane_obscurance("sqrt", h, dmax, 1, 1);
@@ -113,7 +146,7 @@ std::vector<MirrorCase> mirror_cases() {
   std::vector<MirrorCase> cases;
   for (NonDiffusePolicy p :
        {NonDiffusePolicy::kReflectDistance, NonDiffusePolicy::kReflectSum, NonDiffusePolicy::kAmbient})
-    for (const char* s : {"random", "halton"})
+    for (const char* s : {"random", "halton", "sobol"})
       for (bool cb : {false, true}) cases.push_back({p, s, cb});
   return cases;
 }
@@ -136,17 +169,27 @@ TEST(MixedMaterial, OneLobePerHitMatchesTheMixture) {
   m.diffuse = 0.5f;
   m.specular = 0.5f;
   const Scene scene = ceiling_scene(h, m, rf);
-  const ObscuranceEstimate e = estimate_at_origin(scene, {}, true, rave, "random");
   const double a1 = h / dmax, a2 = 2 * h / dmax;
-  Rgb exact;
-  for (int ch = 0; ch < 3; ++ch)
-    exact[ch] = float(a1 * a1 * rave[ch] + 0.5 * rc[ch] * testing::plane_hit_integral("sqrt", a1) +
-                      0.5 * ((a2 * a2 - a1 * a1) * rave[ch] + rf[ch] * testing::plane_hit_integral("sqrt", a2)));
-  expect_w(e, exact, "mixed");
-  // Rays that hit the ceiling (1 - a1^2 of them) continue with probability 1/2: about
-  // rays * (1 + (1 - a1^2) / 2) traced, never twice the rays.
-  const double expected_traced = e.rays * (1 + (1 - a1 * a1) / 2);
-  EXPECT_NEAR(double(e.traced), expected_traced, 0.02 * e.rays);
+  Rgb exact, allowance;
+  for (int ch = 0; ch < 3; ++ch) {
+    auto w_at = [&](double shift) {
+      const double b1 = (h - shift) / dmax, b2 = 2 * (h - shift) / dmax;
+      return b1 * b1 * rave[ch] + 0.5 * rc[ch] * testing::plane_hit_integral("sqrt", b1) +
+             0.5 * ((b2 * b2 - b1 * b1) * rave[ch] + rf[ch] * testing::plane_hit_integral("sqrt", b2));
+    };
+    exact[ch] = float(w_at(0));
+    allowance[ch] = float(offset_allowance(w_at, 3e-5));
+  }
+  for (const char* sampler : {"random", "halton"}) {
+    const Replicated e = estimate_at_origin(scene, {}, true, rave, sampler);
+    // The lobe choice's 1-D stream is stratified on its own, not jointly with the directions: Halton
+    // errs here about half as much as random, not 100x less.
+    expect_w(e, exact, allowance, std::string("mixed ") + sampler, sampler == std::string("random") ? 0.02 : 0.01);
+    // Rays that hit the ceiling (1 - a1^2 of them) continue with probability 1/2: about
+    // rays * (1 + (1 - a1^2) / 2) traced, never twice the rays.
+    const double expected_traced = double(e.rays) * (1 + (1 - a1 * a1) / 2);
+    EXPECT_NEAR(double(e.traced), expected_traced, 0.01 * double(e.rays)) << sampler;
+  }
 }
 
 // A translucent occluder: R(Q) = k Rave, rho = 1, for k = 0 (black) and 1 (Rave).
@@ -161,10 +204,17 @@ TEST(TranslucentOccluder, GivesAFractionOfRave) {
   for (float k : {0.0f, 0.25f, 1.0f}) {
     NonDiffuseSettings nd;
     nd.translucent_occluder = k;
-    const ObscuranceEstimate e = estimate_at_origin(scene, nd, true, rave, "random");
-    Rgb exact;
-    for (int ch = 0; ch < 3; ++ch) exact[ch] = float(a * a * rave[ch] + (1 - a * a) * k * rave[ch]);
-    expect_w(e, exact, "k=" + std::to_string(k));
+    const Replicated e = estimate_at_origin(scene, nd, true, rave, "random");
+    Rgb exact, allowance;
+    for (int ch = 0; ch < 3; ++ch) {
+      auto w_at = [&](double shift) {
+        const double b = (h - shift) / dmax;
+        return b * b * rave[ch] + (1 - b * b) * k * rave[ch];
+      };
+      exact[ch] = float(w_at(0));
+      allowance[ch] = float(offset_allowance(w_at, 1e-5));
+    }
+    expect_w(e, exact, allowance, "k=" + std::to_string(k), 0.05);
   }
 }
 
@@ -187,20 +237,26 @@ TEST(TransparentPane, IndexOneLeavesWUnchanged) {
   with_pane.objects.push_back(
       {"pane_upper", make_quad({-kHalf, 0.21f, -kHalf}, {0, 0, 2 * kHalf}, {2 * kHalf, 0, 0}), p});
   for (bool cb : {false, true}) {
-    const ObscuranceEstimate a = estimate_at_origin(wall_only, {}, cb, rave, "halton");
-    const ObscuranceEstimate b = estimate_at_origin(with_pane, {}, cb, rave, "halton");
-    for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(b.w[ch], a.w[ch], 2e-4) << "cb=" << cb << " channel " << ch;
-    EXPECT_GT(b.traced, a.traced) << "the pane must actually be crossed";
-    Rgb exact;
-    for (int ch = 0; ch < 3; ++ch)
-      exact[ch] = float(testing::plane_obscurance("sqrt", h, dmax, cb ? rw[ch] : 1.0, cb ? rave[ch] : 1.0));
-    expect_w(b, exact, "pane");
+    const Replicated a = estimate_at_origin(wall_only, {}, cb, rave, "halton");
+    const Replicated b = estimate_at_origin(with_pane, {}, cb, rave, "halton");
+    for (int k = 0; k < kReplicas; ++k)
+      for (int ch = 0; ch < 3; ++ch) ASSERT_NEAR(b.w[ch][k], a.w[ch][k], 2e-4) << "cb=" << cb << " channel " << ch;
+    EXPECT_GT(b.first.traced, a.first.traced) << "the pane must actually be crossed";
+    Rgb exact, allowance;
+    for (int ch = 0; ch < 3; ++ch) {
+      auto w_at = [&](double shift) {
+        return testing::plane_obscurance("sqrt", h - shift, dmax, cb ? rw[ch] : 1.0, cb ? rave[ch] : 1.0);
+      };
+      exact[ch] = float(w_at(0));
+      allowance[ch] = float(offset_allowance(w_at, 5e-5));  // the origin's and two crossings' offsets
+    }
+    expect_w(b, exact, allowance, "pane", 0.002);
   }
   // With ior 1.5 the pane reflects some rays back down (Fresnel): W changes, so the test can fail.
   with_pane.materials[p].ior = 1.5f;
-  const ObscuranceEstimate a = estimate_at_origin(wall_only, {}, true, rave, "halton");
-  const ObscuranceEstimate b = estimate_at_origin(with_pane, {}, true, rave, "halton");
-  EXPECT_GT(std::fabs(b.w.r - a.w.r), 1e-3);
+  const Replicated a = estimate_at_origin(wall_only, {}, true, rave, "halton");
+  const Replicated b = estimate_at_origin(with_pane, {}, true, rave, "halton");
+  EXPECT_GT(std::fabs(b.first.w.r - a.first.w.r), 1e-3);
 }
 
 // A card whose alpha is 0 everywhere occludes nothing (W = Rave, or 1), for closest-hit and
@@ -214,16 +270,20 @@ TEST(AlphaCutCard, TransparentCardOccludesNothing) {
     const Scene scene = ceiling_scene(h, card, std::nullopt);
     for (const char* rho : {"sqrt", "step"}) {
       for (bool cb : {false, true}) {
-        const ObscuranceEstimate e = estimate_at_origin(scene, {}, cb, rave, "random", rho);
-        Rgb exact;
+        const Replicated e = estimate_at_origin(scene, {}, cb, rave, "random", rho);
+        Rgb exact, allowance;
         for (int ch = 0; ch < 3; ++ch) {
           const double open = cb ? rave[ch] : 1.0;
-          exact[ch] = alpha == 0 ? float(open) : float(testing::plane_obscurance(rho, h, dmax, cb ? rc[ch] : 1.0, open));
+          auto w_at = [&](double shift) {
+            return alpha == 0 ? open : testing::plane_obscurance(rho, h - shift, dmax, cb ? rc[ch] : 1.0, open);
+          };
+          exact[ch] = float(w_at(0));
+          allowance[ch] = float(offset_allowance(w_at, 1e-5));
         }
         if (alpha == 0) {
-          EXPECT_EQ(e.w, exact) << rho << " cb=" << cb;
+          EXPECT_EQ(e.first.w, exact) << rho << " cb=" << cb;
         } else {
-          expect_w(e, exact, std::string("opaque card ") + rho);
+          expect_w(e, exact, allowance, std::string("opaque card ") + rho, rho == std::string("step") ? 0.1 : 0.05);
         }
       }
     }
@@ -253,17 +313,22 @@ TEST(AlphaBlendCard, CoverageIsTheProbabilityOfStopping) {
     ASSERT_TRUE(scene.materials[0].is_alpha_cut());
     for (const char* rho : {"sqrt", "step"}) {
       for (bool cb : {false, true}) {
-        const ObscuranceEstimate e = estimate_at_origin(scene, {}, cb, rave, "random", rho);
-        Rgb exact;
+        const Replicated e = estimate_at_origin(scene, {}, cb, rave, "random", rho);
+        Rgb exact, allowance;
         for (int ch = 0; ch < 3; ++ch) {
           const double open = cb ? rave[ch] : 1.0;
-          exact[ch] = float(coverage * testing::plane_obscurance(rho, h, dmax, cb ? rc[ch] : 1.0, open) +
-                            (1 - coverage) * open);
+          auto w_at = [&](double shift) {
+            return coverage * testing::plane_obscurance(rho, h - shift, dmax, cb ? rc[ch] : 1.0, open) +
+                   (1 - coverage) * open;
+          };
+          exact[ch] = float(w_at(0));
+          allowance[ch] = float(offset_allowance(w_at, 1e-5));
         }
         if (coverage == 0) {
-          EXPECT_EQ(e.w, exact) << rho << " cb=" << cb;
+          EXPECT_EQ(e.first.w, exact) << rho << " cb=" << cb;
         } else {
-          expect_w(e, exact, "blended card, coverage " + std::to_string(coverage) + " " + rho);
+          expect_w(e, exact, allowance, "blended card, coverage " + std::to_string(coverage) + " " + rho,
+                   rho == std::string("step") ? 0.1 : 0.05);
         }
         EXPECT_EQ(estimate_at_origin(scene, {}, cb, rave, "random", rho).w, e.w) << "not deterministic";
       }
@@ -302,14 +367,23 @@ TEST(InnerObscurance, SlabMatchesClosedForm) {
     EmbreeDevice device;
     const RayScene rs(device, s);
     for (const char* name : {"random", "halton"}) {
-      const auto sampler = make_sampler(name, 1 << 14, 5);
-      // On the bottom face, whose inside is +y.
-      const InnerObscuranceEstimate e =
-          estimate_inner_obscurance(rs, *sampler, {0, 0, 0}, {0, 1, 0}, {0, 1, 0}, inner_dmax, 9, Dim::Obscurance);
+      const auto sampler = make_sampler(name, 4096, 5);
+      // On the bottom face, whose inside is +y; kReplicas elements.
+      std::vector<double> g;
+      for (int k = 0; k < kReplicas; ++k)
+        g.push_back(estimate_inner_obscurance(rs, *sampler, {0, 0, 0}, {0, 1, 0}, {0, 1, 0}, inner_dmax, 9 + k,
+                                              Dim::Obscurance)
+                        .g);
       const double b = t / inner_dmax;
       const double exact = b >= 1 ? 0.0 : 1 + b * b / 3 - 4.0 / 3.0 * std::sqrt(b);
-      EXPECT_NEAR(e.g, exact, kSigmas * e.standard_error() + 1e-6) << "t=" << t << " " << name;
-      EXPECT_LT(e.standard_error(), 0.01);
+      // The origin's offset of 1e-5 into the slab thins it by that much: G at t - 1e-5.
+      const double bt = (t - 1e-5) / inner_dmax;
+      const double thinner = bt >= 1 ? 0.0 : 1 + bt * bt / 3 - 4.0 / 3.0 * std::sqrt(bt);
+      const double allowance = std::fabs(thinner - exact) + 1e-6;
+      EXPECT_TRUE(testing::mean_matches(g, exact, allowance)) << "t=" << t << " " << name;
+      if (exact > 0)
+        EXPECT_LT(testing::mean_tolerance(g, allowance), (name == std::string("random") ? 0.05 : 0.01) * exact)
+            << "t=" << t << " " << name << ": tolerance too large for the test to fail";
     }
   }
   // Thin parts glow more than thick ones.
