@@ -2,6 +2,7 @@
 // (support/closed_forms.h, mirror_ceiling_obscurance), crossed over every bake target (vertex,
 // patch, atlas), every non-diffuse policy, colour bleeding on and off, with --ao, and adaptive:
 // mirror hits must be followed by every target as ObscuranceEstimator::estimate follows them.
+// Likewise under a translucent ceiling and behind a pane of glass of index 1.
 // Every baked element of the floor has the same expected W, and each is an independently
 // randomised estimate, so the elements are replicas: tolerances come from their spread
 // (support/replicas.h), which is the real error of the default Sobol' sampler.
@@ -141,6 +142,26 @@ Baked bake(const Scene& scene, const Case& c, bool ao) {
   return out;
 }
 
+// Baked values (one channel of W, or the ao) against the closed form exact_at(0), where
+// exact_at(shift) is the closed form with every plane `shift` nearer: the ray offsets (accel
+// offset_scale, 1e-5 + 8e-6 |p|) bring the planes up to `delta` (their sum along a path) nearer,
+// which with float rounding is the deterministic error allowed. A bias of 2 x `detectable`
+// (relative) must fail.
+template <typename ClosedForm>
+void expect_closed_form(const std::vector<double>& values, ClosedForm exact_at, double delta, double detectable,
+                        const std::string& what) {
+  const double exact = exact_at(0.0), allowance = std::fabs(exact_at(delta) - exact) + 1e-6;
+  EXPECT_TRUE(testing::mean_matches(values, exact, allowance)) << what;
+  EXPECT_TRUE(testing::each_matches(values, exact, allowance)) << what;
+  EXPECT_LT(testing::mean_tolerance(values, allowance), detectable * exact) << what << ": a small bias must fail";
+}
+
+std::vector<double> channel(const BakeValues& values, int ch) {
+  std::vector<double> out;
+  for (size_t i = 0; i < values.size(); ++i) out.push_back(ch < 3 ? values.obscurance[i][ch] : values.ao[i]);
+  return out;
+}
+
 class MirrorCeilingBake : public ::testing::TestWithParam<Case> {};
 
 TEST_P(MirrorCeilingBake, MatchesClosedForm) {
@@ -149,35 +170,19 @@ TEST_P(MirrorCeilingBake, MatchesClosedForm) {
   const Baked b = bake(scene, c, true);
   const size_t n = b.values.size();
   ASSERT_GT(n, 40u);
-  // Deterministic error: the ray offsets (accel offset_scale, 1e-5 + 8e-6 |p|, under 2e-5 where
-  // these rays start) lower the floor's points and the reflected rays' origins by up to 2e-5 each,
-  // which is the closed form at a ceiling up to 2e-5 lower; plus float rounding.
-  const auto allowance = [&](const std::string& rho, double r, double open) {
-    return std::fabs(testing::mirror_ceiling_obscurance(c.policy, rho, kH - 2e-5, kDmax, r, open) -
-                     testing::mirror_ceiling_obscurance(c.policy, rho, kH, kDmax, r, open)) + 1e-6;
-  };
-  // A bias of 1 % must fail: the tolerance stays under half of it. Adaptive bakes: 2 %, since their
-  // batches of 64 points are scrambled apart and stop at about the target error of independent rays.
+  for (size_t i = 0; i < n; ++i) ASSERT_EQ(b.values.valid[i], 1) << "element " << i;
+  // A bias of 1 % must fail; adaptive bakes: 2 %, since their batches of 64 points are scrambled
+  // apart and stop at about the target error of independent rays.
   const double detectable = c.adaptive ? 0.01 : 0.005;
+  // Offsets on a path: the floor's point and the mirror's, under 2e-5 each where these rays go.
+  const double delta = 4e-5;
   for (int ch = 0; ch < 3; ++ch) {
     const double open = c.color_bleeding ? kRave[ch] : 1.0, r = c.color_bleeding ? kFloorR[ch] : 1.0;
-    const double exact = testing::mirror_ceiling_obscurance(c.policy, "sqrt", kH, kDmax, r, open);
-    const double slack = allowance("sqrt", r, open);
-    std::vector<double> w(n);
-    for (size_t i = 0; i < n; ++i) {
-      ASSERT_EQ(b.values.valid[i], 1) << "element " << i;
-      w[i] = b.values.obscurance[i][ch];
-    }
-    EXPECT_TRUE(testing::mean_matches(w, exact, slack)) << "channel " << ch;
-    EXPECT_TRUE(testing::each_matches(w, exact, slack)) << "channel " << ch;
-    EXPECT_LT(testing::mean_tolerance(w, slack), detectable * exact) << "a small bias must fail";
+    auto w_at = [&](double shift) { return testing::mirror_ceiling_obscurance(c.policy, "sqrt", kH - shift / 2, kDmax, r, open); };
+    expect_closed_form(channel(b.values, ch), w_at, delta, detectable, "channel " + std::to_string(ch));
   }
-  const double ao_exact = testing::mirror_ceiling_obscurance(c.policy, "step", kH, kDmax, 1, 1);
-  const double ao_slack = allowance("step", 1, 1);
-  std::vector<double> ao(b.values.ao.begin(), b.values.ao.end());
-  EXPECT_TRUE(testing::mean_matches(ao, ao_exact, ao_slack)) << "ao";
-  EXPECT_TRUE(testing::each_matches(ao, ao_exact, ao_slack)) << "ao";
-  EXPECT_LT(testing::mean_tolerance(ao, ao_slack), detectable * ao_exact) << "a small bias of the ao must fail";
+  auto ao_at = [&](double shift) { return testing::mirror_ceiling_obscurance(c.policy, "step", kH - shift / 2, kDmax, 1, 1); };
+  expect_closed_form(channel(b.values, 3), ao_at, delta, detectable, "ao");
   if (c.policy != NonDiffusePolicy::kAmbient && !c.adaptive) {
     // Every ray that meets the mirror within dmax (1 - (h / dmax)^2 of them) is followed, for W
     // and for the ao: about 1.96 rays per direction (plus the atlas's inside-geometry probes).
@@ -205,6 +210,91 @@ std::vector<Case> cases() {
 
 INSTANTIATE_TEST_SUITE_P(TargetsAndPolicies, MirrorCeilingBake, ::testing::ValuesIn(cases()),
                          [](const ::testing::TestParamInfo<Case>& info) { return case_name(info.param); });
+
+// A ceiling at height 0.5 that the floor's rays do not reflect from: translucent (a fraction k of
+// Rave at rho = 1, for every policy), or a pane of glass of index 1 (both faces, at 0.2 and 0.21)
+// under a diffuse wall, which refracts nothing and reflects nothing: under reflect-sum W is the
+// wall's, under ambient every ray that meets the pane gives the open value.
+enum class Occluder { kTranslucent, kPane };
+
+struct OccluderCase {
+  BakeTarget target;
+  Occluder occluder;
+  NonDiffusePolicy policy;
+  bool color_bleeding;
+};
+
+constexpr float kWall = 0.5f;
+const Rgb kWallR(0.7f, 0.4f, 0.1f);
+
+Scene occluder_over_floor(Occluder occluder) {
+  Scene scene = mirror_ceiling_over_floor(0.4f);
+  scene.objects.erase(scene.objects.begin());  // no mirror
+  Material top;
+  top.name = "top";
+  if (occluder == Occluder::kTranslucent) {
+    top.diffuse = 0;
+    top.translucent = 1;
+  } else {
+    top.color = kWallR;
+  }
+  const uint32_t t = scene.add_material(top);
+  scene.objects.push_back({"top", make_quad({-kHalf, kWall, -kHalf}, {2 * kHalf, 0, 0}, {0, 0, 2 * kHalf}), t});
+  if (occluder == Occluder::kPane) {
+    Material pane;
+    pane.name = "pane";
+    pane.diffuse = 0;
+    pane.transparent = 1;
+    pane.ior = 1.0f;
+    const uint32_t p = scene.add_material(pane);
+    scene.objects.push_back({"pane_lower", make_quad({-kHalf, 0.2f, -kHalf}, {2 * kHalf, 0, 0}, {0, 0, 2 * kHalf}), p});
+    scene.objects.push_back({"pane_upper", make_quad({-kHalf, 0.21f, -kHalf}, {0, 0, 2 * kHalf}, {2 * kHalf, 0, 0}), p});
+  }
+  return scene;
+}
+
+class OccluderBake : public ::testing::TestWithParam<OccluderCase> {};
+
+TEST_P(OccluderBake, MatchesClosedForm) {
+  const OccluderCase c = GetParam();
+  const Baked b = bake(occluder_over_floor(c.occluder), {c.target, c.policy, c.color_bleeding, false}, true);
+  const double k = ObscuranceSettings{}.translucent_occluder;
+  // Offsets on a path: the floor's point, and for the pane its two faces (under 2.5e-5 each).
+  const double delta = c.occluder == Occluder::kPane ? 7e-5 : 2e-5;
+  for (int ch = 0; ch < 4; ++ch) {  // W's three channels, then the ao (step rho, no colour)
+    const bool ao = ch == 3;
+    const double open = c.color_bleeding && !ao ? kRave[ch] : 1.0, r = c.color_bleeding && !ao ? kWallR[ch] : 1.0;
+    auto exact_at = [&](double shift) {
+      const double a = (kWall - shift) / kDmax;
+      if (c.occluder == Occluder::kTranslucent) return a * a * open + (1 - a * a) * k * open;
+      if (c.policy == NonDiffusePolicy::kAmbient) return open;
+      return testing::plane_obscurance(ao ? "step" : "sqrt", kWall - shift, kDmax, r, open);
+    };
+    expect_closed_form(channel(b.values, ch), exact_at, delta, 0.005, ao ? "ao" : "channel " + std::to_string(ch));
+  }
+}
+
+std::vector<OccluderCase> occluder_cases() {
+  std::vector<OccluderCase> out;
+  for (BakeTarget t : {BakeTarget::Vertex, BakeTarget::Patch, BakeTarget::Atlas})
+    for (bool cb : {false, true}) {
+      out.push_back({t, Occluder::kTranslucent, NonDiffusePolicy::kReflectSum, cb});
+      out.push_back({t, Occluder::kPane, NonDiffusePolicy::kReflectSum, cb});
+      out.push_back({t, Occluder::kPane, NonDiffusePolicy::kAmbient, cb});
+    }
+  return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(TargetsAndOccluders, OccluderBake, ::testing::ValuesIn(occluder_cases()),
+                         [](const ::testing::TestParamInfo<OccluderCase>& info) {
+                           const OccluderCase& c = info.param;
+                           std::string name = std::string(bake_target_name(c.target)) +
+                                              (c.occluder == Occluder::kPane ? "_pane_" : "_translucent_") +
+                                              nondiffuse_policy_name(c.policy);
+                           for (char& ch : name)
+                             if (ch == '-') ch = '_';
+                           return name + (c.color_bleeding ? "_cb" : "");
+                         });
 
 }  // namespace
 }  // namespace obscura
