@@ -19,6 +19,7 @@
 #include "bake/bake_job.h"
 #include "bake/baker.h"
 #include "geometry/primitives.h"
+#include "scene/scene_loader.h"
 #include "support/closed_forms.h"
 #include "support/replicas.h"
 
@@ -295,6 +296,38 @@ INSTANTIATE_TEST_SUITE_P(TargetsAndOccluders, OccluderBake, ::testing::ValuesIn(
                              if (ch == '-') ch = '_';
                            return name + (c.color_bleeding ? "_cb" : "");
                          });
+
+// Followed rays take their lobe choices from (element, sample), never from the thread: a patch
+// bake of the mixed demo (a vase with diffuse, mirror, glass and translucent lobes) is the same on
+// one and two threads, W and ao.
+TEST(NonDiffuseBake, PatchBakeWithMirrorsAndGlassIsTheSameOnOneAndTwoThreads) {
+  const Scene scene = load_scene("builtin:kitchen-vase-mixed");
+  BakeSettings settings;
+  settings.target = BakeTarget::Patch;
+  settings.rays = 16;
+  settings.patch_size = 0.1f;
+  settings.ao = true;
+  BakeValues values[2];
+  for (uint32_t threads : {1u, 2u}) {
+    EmbreeDevice device;
+    const RayScene rs(device, scene);
+    Warnings warnings;
+    const BakeElements elements = make_bake_elements(scene, settings, warnings);
+    RenderSettings render;
+    render.threads = threads;
+    const Baker baker(rs, elements, settings, ObscuranceSettings{}, render);
+    BakeJobOptions job;
+    job.threads = threads;
+    job.chunk_size = 7;  // many chunks, so the two threads interleave
+    run_bake(baker, values[threads - 1], job, nullptr);
+  }
+  ASSERT_GT(values[0].size(), 1000u);
+  for (size_t i = 0; i < values[0].size(); ++i) {
+    ASSERT_EQ(values[0].obscurance[i], values[1].obscurance[i]) << "element " << i;
+    ASSERT_EQ(values[0].ao[i], values[1].ao[i]) << "element " << i;
+    ASSERT_EQ(values[0].rays[i], values[1].rays[i]) << "element " << i;
+  }
+}
 
 }  // namespace
 }  // namespace obscura
