@@ -29,21 +29,6 @@
 namespace obscura {
 namespace {
 
-// An n x n vertex grid over [-s, s]^2 at y = 0 facing up.
-TriangleMesh floor_grid(int n, float s) {
-  TriangleMesh m;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) m.positions.push_back({-s + 2 * s * j / (n - 1), 0, -s + 2 * s * i / (n - 1)});
-  for (int i = 0; i + 1 < n; ++i) {
-    for (int j = 0; j + 1 < n; ++j) {
-      const uint32_t a = i * n + j, b = a + 1, c = a + n, d = c + 1;
-      // cross(c - a, b - a) = cross(+z, +x) = +y
-      m.indices.insert(m.indices.end(), {a, c, b, b, c, d});
-    }
-  }
-  return m;
-}
-
 struct Baked {
   BakeElements elements;
   BakeValues values;
@@ -67,7 +52,7 @@ Scene floor_under_plane(float h, Rgb plane_r) {
   Scene s = testing::plane_above(h, plane_r);
   Material floor;
   floor.name = "floor";
-  s.objects.push_back({"floor", floor_grid(9, 0.4f), s.add_material(floor)});
+  s.objects.push_back({"floor", testing::floor_grid(9, 0.4f), s.add_material(floor)});
   return s;
 }
 
@@ -289,7 +274,7 @@ TEST(PatchBake, PatchesTileTheirTrianglesAndBudgetFollowsArea) {
 
 TEST(VertexBake, BadMeshesBakeWithWarningsAndFiniteValues) {
   Scene scene = testing::plane_above(0.3f, Rgb(0.5f), 2.0f);
-  TriangleMesh bad = floor_grid(5, 1.0f);
+  TriangleMesh bad = testing::floor_grid(5, 1.0f);
   bad.positions.push_back({NAN, 0, 0});         // a NaN vertex ...
   bad.indices.insert(bad.indices.end(), {0, 1, static_cast<uint32_t>(bad.positions.size() - 1)});
   bad.indices.insert(bad.indices.end(), {2, 2, 3});  // ... and a degenerate triangle

@@ -20,6 +20,7 @@
 #include "bake/baker.h"
 #include "geometry/primitives.h"
 #include "scene/scene_loader.h"
+#include "support/analytic_scenes.h"
 #include "support/closed_forms.h"
 #include "support/replicas.h"
 
@@ -29,20 +30,6 @@ namespace {
 constexpr float kHalf = 100.0f;  // planes this wide are infinite for rays limited to dmax
 constexpr float kH = 0.25f, kDmax = 1.25f;
 const Rgb kFloorR(0.8f, 0.5f, 0.2f), kRave(0.3f, 0.45f, 0.6f);
-
-// An n x n vertex grid over [-s, s]^2 at y = 0 facing up.
-TriangleMesh floor_grid(int n, float s) {
-  TriangleMesh m;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) m.positions.push_back({-s + 2 * s * j / (n - 1), 0, -s + 2 * s * i / (n - 1)});
-  for (int i = 0; i + 1 < n; ++i) {
-    for (int j = 0; j + 1 < n; ++j) {
-      const uint32_t a = i * n + j, b = a + 1, c = a + n, d = c + 1;
-      m.indices.insert(m.indices.end(), {a, c, b, b, c, d});  // cross(+z, +x) = +y
-    }
-  }
-  return m;
-}
 
 // The flat ring between the boundary of `grid` (an n x n floor_grid) and the square of half-size
 // kHalf, facing up, made of the grid's own boundary vertices so that no crack (T-junction) lets
@@ -87,7 +74,7 @@ Scene mirror_ceiling_over_floor(float s) {
   floor.color = kFloorR;
   const uint32_t f = scene.add_material(floor);
   const int n = 17;
-  const TriangleMesh grid = floor_grid(n, s);
+  const TriangleMesh grid = testing::floor_grid(n, s);
   scene.objects.push_back({"floor", grid, f});
   scene.objects.push_back({"surround", surround(grid, n), f});
   return scene;

@@ -32,4 +32,18 @@ inline Scene sphere_inside(float radius, Rgb r, int segments = 512) {
   return s;
 }
 
+// An n x n vertex grid over [-s, s]^2 at y = 0 facing up: a floor whose vertices are bake elements.
+inline TriangleMesh floor_grid(int n, float s) {
+  TriangleMesh m;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) m.positions.push_back({-s + 2 * s * j / (n - 1), 0, -s + 2 * s * i / (n - 1)});
+  for (int i = 0; i + 1 < n; ++i) {
+    for (int j = 0; j + 1 < n; ++j) {
+      const uint32_t a = i * n + j, b = a + 1, c = a + n, d = c + 1;
+      m.indices.insert(m.indices.end(), {a, c, b, b, c, d});  // cross(c - a, b - a) = cross(+z, +x) = +y
+    }
+  }
+  return m;
+}
+
 }  // namespace obscura::testing
