@@ -6,20 +6,46 @@
 
 namespace obscura {
 
+namespace {
+
+struct TargetKind {
+  const char* name;
+  BakeTarget target;
+};
+
+// The one table of bake targets.
+constexpr TargetKind kTargets[] = {
+    {"vertex", BakeTarget::Vertex},
+    {"patch", BakeTarget::Patch},
+    {"atlas", BakeTarget::Atlas},
+};
+
+}  // namespace
+
 BakeTarget parse_bake_target(const std::string& name, const std::string& option) {
-  if (name == "vertex") return BakeTarget::Vertex;
-  if (name == "patch") return BakeTarget::Patch;
-  if (name == "atlas") return BakeTarget::Atlas;
-  throw InputError("", option, "unknown bake target '" + name + "' (use vertex, patch or atlas)");
+  std::string names;
+  for (const TargetKind& k : kTargets) {
+    if (name == k.name) return k.target;
+    names += std::string(names.empty() ? "" : ", ") + k.name;
+  }
+  throw InputError("", option, "unknown bake target '" + name + "' (choose " + names + ")");
 }
 
 const char* bake_target_name(BakeTarget target) {
-  switch (target) {
-    case BakeTarget::Vertex: return "vertex";
-    case BakeTarget::Patch: return "patch";
-    case BakeTarget::Atlas: return "atlas";
-  }
+  for (const TargetKind& k : kTargets)
+    if (k.target == target) return k.name;
   return "?";
+}
+
+std::vector<std::string> bake_target_names() {
+  std::vector<std::string> names;
+  for (const TargetKind& k : kTargets) names.emplace_back(k.name);
+  return names;
+}
+
+float default_patch_size(const Bounds3& bounds) {
+  const float extent = max_component(bounds.diagonal());
+  return extent > 0 && std::isfinite(extent) ? extent / 32 : 1.0f;
 }
 
 nlohmann::json to_json(const BakeSettings& s) {

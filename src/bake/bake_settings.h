@@ -10,20 +10,30 @@
 #include <vector>
 
 #include "bake/lightmap_atlas.h"
+#include "core/bounds.h"
 #include "obscurance/sparse_grid.h"
 
 namespace obscura {
 
 enum class BakeTarget { Vertex, Patch, Atlas };
 
-// "vertex" | "patch" | "atlas"; throws InputError naming `option` otherwise.
+// "vertex" | "patch" | "atlas"; throws InputError naming `option` and listing the names otherwise.
 BakeTarget parse_bake_target(const std::string& name, const std::string& option);
 const char* bake_target_name(BakeTarget target);
+// Registry order: vertex, patch, atlas.
+std::vector<std::string> bake_target_names();
+
+// Bakes cast 64-1024 rays per element, where the Owen-scrambled Sobol' nets give a lower error
+// than Halton at the same rays (bench/RESULTS.md, issue 3); renders' few rays per hit favour
+// Halton. A bake uses it unless the command line or the scene's render settings name a sampler.
+inline constexpr const char* kDefaultBakeSampler = "sobol";
+// The atlas size when neither a resolution nor a texel density is given.
+inline constexpr int kDefaultAtlasResolution = 1024;
 
 struct BakeSettings {
   BakeTarget target = BakeTarget::Vertex;
   uint32_t rays = 64;        // obscurance rays per element (patches: the mean, distributed by area)
-  float patch_size = 0;      // largest patch edge in world units; 0: 1/32 of the scene's largest extent
+  float patch_size = 0;      // largest patch edge in world units; 0: default_patch_size() of the scene
   bool ao = false;           // also a single-channel ambient occlusion (step rho, no colour, dmax)
   AtlasOptions atlas;        // atlas target only
   std::vector<std::string> objects;  // names of the objects to bake (all others still occlude); empty: all
@@ -36,6 +46,9 @@ struct BakeSettings {
   // quadtree over the lightmap's texels, interpolated within a chart (bake/sparse_atlas_bake.h).
   std::optional<SparseSettings> sparse;
 };
+
+// 1/32 of the largest extent of the scene's bounds (1 for an empty or flat-to-a-point scene).
+float default_patch_size(const Bounds3& bounds);
 
 nlohmann::json to_json(const BakeSettings& s);
 // Throws InputError naming the option for out-of-range values.

@@ -4,9 +4,12 @@ list(APPEND OBSCURA_SOURCES
   src/bake/atlas_raster.cpp
   src/bake/bake_checkpoint.cpp
   src/bake/bake_elements.cpp
+  src/bake/bake_exporters.cpp
   src/bake/bake_job.cpp
   src/bake/bake_preview.cpp
+  src/bake/bake_scene.cpp
   src/bake/bake_settings.cpp
+  src/bake/bake_summary.cpp
   src/bake/baked_mesh.cpp
   src/bake/baker.cpp
   src/bake/export_csv.cpp

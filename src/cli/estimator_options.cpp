@@ -4,7 +4,10 @@
 #include <sstream>
 #include <vector>
 
+#include "cli/format.h"
 #include "core/error.h"
+#include "obscurance/falloff.h"
+#include "obscurance/nondiffuse.h"
 #include "sampling/sampler.h"
 
 namespace obscura::cli {
@@ -44,25 +47,26 @@ Vec3 parse_vec3(const std::string& text, const std::string& option) {
 }
 
 void EstimatorOptions::add_to(CLI::App& app, const std::string& default_sampler) {
+  const ObscuranceSettings d;
   app.add_option("--dmax", dmax, "Maximum obscurance distance (default: 0.4 x the scene's largest extent)");
-  app.add_option("--rho", rho, "Falloff rho(d): sqrt (default), exp, step (ambient occlusion), linear")
-      ->check(CLI::IsMember({"sqrt", "exp", "step", "linear"}));
+  app.add_option("--rho", rho, "Falloff rho(d): " + join(falloff_names()) + " (default " + d.rho + "; step is ambient occlusion)")
+      ->check(CLI::IsMember(falloff_names()));
   app.add_option("--color-bleeding", color_bleeding, "Colour bleeding, eq. 4.1: on (default) or off")
       ->check(CLI::IsMember({"on", "off"}));
-  app.add_option("--sampler", sampler,
-                 "Point set: random, systematic, stratified, halton, sobol, r2 (default " + default_sampler + ")")
+  app.add_option("--sampler", sampler, "Point set: " + join(sampler_names()) + " (default " + default_sampler + ")")
       ->check(CLI::IsMember(sampler_names()));
   app.add_option("--seed", seed, "Random seed (default 0); the same seed gives the same result on any thread count");
   app.add_option("--ambient-intensity", ambient_intensity, "Override IA (r,g,b radiance), eq. 3.3/4.2");
   app.add_option("--average-reflectivity", average_reflectivity, "Override Rave (r,g,b), eq. 3.4");
   app.add_option("--nondiffuse", nondiffuse,
-                 "Obscurance rays meeting mirrors/glass (6.2.2): reflect-distance, reflect-sum (default), ambient")
-      ->check(CLI::IsMember({"reflect-distance", "reflect-sum", "ambient"}));
+                 "Obscurance rays meeting mirrors/glass (6.2.2): " + join(nondiffuse_policy_names()) + " (default " +
+                     d.nondiffuse + ")")
+      ->check(CLI::IsMember(nondiffuse_policy_names()));
   app.add_option("--translucent-occluder", translucent_occluder,
                  "R(Q) of a translucent occluder as a fraction of Rave, 0 (black) to 1 (Rave); default 0.5")
       ->check(CLI::Range(0.0f, 1.0f));
-  app.add_option("--ambient", ambient, "Ambient term (4.6): analytic (eq. 3.3/4.2, default) or lightshot")
-      ->check(CLI::IsMember({"analytic", "lightshot"}));
+  app.add_option("--ambient", ambient, "Ambient term (4.6): " + join(ambient_mode_names()) + " (default " + d.ambient + ")")
+      ->check(CLI::IsMember(ambient_mode_names()));
   app.add_option("--lightshot-paths", lightshot_paths, "Light paths shot for --ambient lightshot / --expand-direct (default 100000)")
       ->check(CLI::PositiveNumber);
   app.add_flag("--expand-direct", expand_direct,

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 namespace obscura::cli {
 
@@ -14,6 +15,13 @@ inline std::string format_count(uint64_t n) {
   else if (n >= 1000) std::snprintf(buf, sizeof buf, "%.1fk", n / 1e3);
   else std::snprintf(buf, sizeof buf, "%llu", static_cast<unsigned long long>(n));
   return buf;
+}
+
+// {"a", "b", "c"} -> "a, b, c" (or "a|b|c" with separator "|"): registry names for help texts.
+inline std::string join(const std::vector<std::string>& names, const std::string& separator = ", ") {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : separator) + n;
+  return out;
 }
 
 }  // namespace obscura::cli

@@ -170,8 +170,9 @@ Command add_render_command(CLI::App& app) {
   CLI::App* c = app.add_subcommand("render", "Render a scene (obscurances, path tracing or ambient occlusion)");
   c->add_option("scene", o->scene, "Scene: builtin:NAME, a .json scene, or a mesh file (.obj .ply .gltf .glb)")
       ->required();
-  c->add_option("--integrator", o->integrator, "obscurance (default), pathtrace, ao")
-      ->check(CLI::IsMember({"obscurance", "pathtrace", "ao"}));
+  c->add_option("--integrator", o->integrator,
+                 join(integrator_names()) + " (default " + RenderSettings{}.integrator + ")")
+      ->check(CLI::IsMember(integrator_names()));
   c->add_option("--spp", o->spp, "Primary samples per pixel (default 8)");
   c->add_option("--obs-rays", o->obs_rays, "Obscurance rays per hit (default 5; ao: rays per sample, default 1)");
   c->add_option("--threads", o->threads, "Worker threads (default: all cores)");

@@ -9,6 +9,7 @@
 #include "accel/embree_device.h"
 #include "accel/ray_scene.h"
 #include "cli/commands.h"
+#include "cli/format.h"
 #include "cli/progress_bar.h"
 #include "cli/scene_setup.h"
 #include "core/atomic_file.h"
@@ -17,6 +18,7 @@
 #include "image/image_io.h"
 #include "obscurance/ambient.h"
 #include "obscurance/estimator.h"
+#include "obscurance/falloff.h"
 #include "render/render_job.h"
 #include "render/sparse_obscurance.h"
 #include "study/charts.h"
@@ -285,15 +287,15 @@ Command add_study_command(CLI::App& app) {
   c->add_option("scene", o->scene, "Scene: builtin:NAME, a .json scene, or a mesh file")->required();
   c->add_option("--samples", o->samples, "Obscurance rays per hit, comma-separated (default 4,9,16,25,36)")
       ->delimiter(',');
-  c->add_option("--samplers", o->samplers, "Samplers to compare, comma-separated (default: all)")
+  c->add_option("--samplers", o->samplers, "Samplers to compare, comma-separated: " + join(sampler_names()) + " (default: all)")
       ->delimiter(',')
       ->check(CLI::IsMember(sampler_names()));
   c->add_option("--runs", o->runs, "Images per sampler and count, each with its own seed (default 10)");
   c->add_option("--reference-rays", o->reference_rays, "Stratified rays per hit of the reference (default 4096)");
   c->add_option("--resolution", o->resolution, "Image size WIDTHxHEIGHT (default 160x120)");
   c->add_option("--dmax", o->dmax, "Maximum obscurance distance (default: 0.4 x the scene's largest extent)");
-  c->add_option("--rho", o->rho, "Falloff rho(d): sqrt (default), exp, step, linear")
-      ->check(CLI::IsMember({"sqrt", "exp", "step", "linear"}));
+  c->add_option("--rho", o->rho, "Falloff rho(d): " + join(falloff_names()) + " (default " + ObscuranceSettings{}.rho + ")")
+      ->check(CLI::IsMember(falloff_names()));
   c->add_option("--color-bleeding", o->color_bleeding, "on (default) or off")->check(CLI::IsMember({"on", "off"}));
   c->add_option("--seed", o->seed, "Base seed (default 0); run k uses a seed derived from (seed, k)");
   c->add_option("--threads", o->threads, "Worker threads (default: all cores)");
@@ -303,7 +305,8 @@ Command add_study_command(CLI::App& app) {
   CLI::App* sp = study->add_subcommand("sparse", "Sparse obscurances (8.3.1) against the dense image of one view");
   sp->add_option("scene", so->scene, "Scene: builtin:NAME, a .json scene, or a mesh file")->required();
   sp->add_option("--obs-rays", so->rays, "Rays per estimate (default 64)");
-  sp->add_option("--sampler", so->sampler, "Point set (default halton)")->check(CLI::IsMember(sampler_names()));
+  sp->add_option("--sampler", so->sampler, "Point set: " + join(sampler_names()) + " (default " + so->sampler + ")")
+      ->check(CLI::IsMember(sampler_names()));
   sp->add_option("--resolution", so->resolution, "Image size WIDTHxHEIGHT (default 320x240)");
   sp->add_option("--spacing", so->sparse.spacing, "Coarsest cell size in pixels, a power of two (default 8)");
   sp->add_option("--normal-tolerance", so->sparse.normal_tolerance, "1 - cos of the normal angle a cell may span (default 0.03)");
@@ -311,7 +314,8 @@ Command add_study_command(CLI::App& app) {
   sp->add_option("--value-tolerance", so->sparse.value_tolerance, "W difference a cell may span (default 0.1)");
   sp->add_option("--validation", so->sparse.validation, "Interpolated pixels also estimated to measure the error (default 400)");
   sp->add_option("--dmax", so->dmax, "Maximum obscurance distance");
-  sp->add_option("--rho", so->rho, "Falloff rho(d)")->check(CLI::IsMember({"sqrt", "exp", "step", "linear"}));
+  sp->add_option("--rho", so->rho, "Falloff rho(d): " + join(falloff_names()) + " (default " + ObscuranceSettings{}.rho + ")")
+      ->check(CLI::IsMember(falloff_names()));
   sp->add_option("--color-bleeding", so->color_bleeding, "on (default) or off")->check(CLI::IsMember({"on", "off"}));
   sp->add_option("--seed", so->seed, "Seed (default 0)");
   sp->add_option("--threads", so->threads, "Worker threads (default: all cores)");

@@ -26,6 +26,12 @@ const Entry kRegistry[] = {
     {"ao", &make<AoIntegrator>, &AoIntegrator::aovs},
 };
 
+[[noreturn]] void unknown_integrator(const std::string& name) {
+  std::string names;
+  for (const Entry& e : kRegistry) names += std::string(names.empty() ? "" : ", ") + e.name;
+  throw InputError("", "integrator", "unknown integrator '" + name + "' (choose " + names + ")");
+}
+
 }  // namespace
 
 void Integrator::trace_many(const CameraSample* samples, size_t count, Rgb* aovs, RayCounts& counts) const {
@@ -36,13 +42,13 @@ void Integrator::trace_many(const CameraSample* samples, size_t count, Rgb* aovs
 std::unique_ptr<Integrator> make_integrator(const std::string& name, const IntegratorInputs& inputs) {
   for (const Entry& e : kRegistry)
     if (name == e.name) return e.make(inputs);
-  throw InputError("", "integrator", "unknown integrator '" + name + "' (choose obscurance, pathtrace, ao)");
+  unknown_integrator(name);
 }
 
 std::vector<std::string> integrator_aov_names(const std::string& name) {
   for (const Entry& e : kRegistry)
     if (name == e.name) return e.aovs();
-  throw InputError("", "integrator", "unknown integrator '" + name + "' (choose obscurance, pathtrace, ao)");
+  unknown_integrator(name);
 }
 
 std::vector<std::string> integrator_names() {

@@ -35,6 +35,12 @@ Rgb get_rgb(const nlohmann::json& j, const std::string& key, const std::string& 
   return c;
 }
 
+std::string join(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
 }  // namespace
 
 void read_settings(const nlohmann::json& j, const std::string& path, const std::string& file, ObscuranceSettings& s) {
@@ -106,6 +112,8 @@ nlohmann::json to_json(const RenderSettings& s) {
           {"ao_distance", s.ao_distance}};
 }
 
+std::vector<std::string> ambient_mode_names() { return {"analytic", "lightshot"}; }
+
 NonDiffuseSettings nondiffuse_settings(const ObscuranceSettings& s) {
   NonDiffuseSettings n;
   n.policy = parse_nondiffuse_policy(s.nondiffuse);
@@ -120,8 +128,9 @@ void validate(const ObscuranceSettings& s) {
   parse_nondiffuse_policy(s.nondiffuse);  // likewise
   if (!(s.translucent_occluder >= 0 && s.translucent_occluder <= 1))
     throw InputError("", "translucent_occluder", "must be in [0, 1] (0 = black, 1 = Rave)");
-  if (s.ambient != "analytic" && s.ambient != "lightshot")
-    throw InputError("", "ambient", "unknown ambient term '" + s.ambient + "' (choose analytic, lightshot)");
+  const std::vector<std::string> ambients = ambient_mode_names();
+  if (std::find(ambients.begin(), ambients.end(), s.ambient) == ambients.end())
+    throw InputError("", "ambient", "unknown ambient term '" + s.ambient + "' (choose " + join(ambients) + ")");
   if (s.lightshot_paths == 0) throw InputError("", "lightshot_paths", "must be at least 1");
   if (s.vpls == 0) throw InputError("", "vpls", "must be at least 1");
   if (s.target_error && !(std::isfinite(*s.target_error) && *s.target_error > 0))
@@ -136,9 +145,7 @@ void validate(const ObscuranceSettings& s) {
 }
 
 void validate(const RenderSettings& s) {
-  const auto names = integrator_names();
-  if (std::find(names.begin(), names.end(), s.integrator) == names.end())
-    throw InputError("", "integrator", "unknown integrator '" + s.integrator + "' (choose obscurance, pathtrace, ao)");
+  integrator_aov_names(s.integrator);  // throws with the list of names
   if (s.width == 0 || s.height == 0 || s.width > 32768 || s.height > 32768)
     throw InputError("", "width/height", "must be between 1 and 32768");
   if (s.spp == 0) throw InputError("", "spp", "must be at least 1");

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/rgb.h"
 #include "obscurance/nondiffuse.h"
@@ -62,6 +63,9 @@ void read_settings(const nlohmann::json& j, const std::string& path, const std::
 void read_settings(const nlohmann::json& j, const std::string& path, const std::string& file, RenderSettings& s);
 nlohmann::json to_json(const ObscuranceSettings& s);
 nlohmann::json to_json(const RenderSettings& s);
+
+// The ambient terms of ObscuranceSettings::ambient (4.6): "analytic", "lightshot".
+std::vector<std::string> ambient_mode_names();
 
 // The estimator's view of the non-diffuse settings (the policy name parsed; throws InputError).
 NonDiffuseSettings nondiffuse_settings(const ObscuranceSettings& s);
