@@ -88,11 +88,11 @@ void check_outputs(const BakeOptions& o, BakeTarget target) {
   if (o.outputs.empty() && o.preview.empty() && o.stats_json.empty())
     throw InputError("", "-o", "nothing to write: give an output (-o bake.glb, .ply, .csv, .exr, .png, .json)");
   for (const std::string& out : o.outputs) bake_exporter_for(out, target);
-  for (const std::string& out : o.outputs) {
-    const std::filesystem::path dir = std::filesystem::path(out).parent_path();
-    std::error_code ec;
-    if (!dir.empty() && !std::filesystem::is_directory(dir, ec)) throw InputError(out, "", "directory does not exist");
-  }
+  if (!o.preview.empty() && lower_extension(o.preview) != ".png")
+    throw InputError(o.preview, "", "the preview is a PNG image: name it .png");
+  for (const std::string& out : o.outputs) check_writable(out);
+  for (const std::string* file : {&o.preview, &o.stats_json, &o.checkpoint})
+    if (!file->empty()) check_writable(*file);
 }
 
 void print_summary(const BakeResult& r, const BakeSettings& bake, double build_seconds) {

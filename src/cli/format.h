@@ -1,8 +1,10 @@
-// Number formatting shared by the commands' summary lines.
+// Small text helpers shared by the commands: counts for summary lines, name lists, extensions.
 #pragma once
 
 #include <cstdint>
+#include <cctype>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -22,6 +24,13 @@ inline std::string join(const std::vector<std::string>& names, const std::string
   std::string out;
   for (const std::string& n : names) out += (out.empty() ? "" : separator) + n;
   return out;
+}
+
+// "out/A.PNG" -> ".png": file formats are chosen case-insensitively.
+inline std::string lower_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
 }
 
 }  // namespace obscura::cli

@@ -1,5 +1,6 @@
 // obscura render SCENE: renders with one integrator and writes PNG/EXR, stats line and JSON.
 #include <cstdio>
+#include <filesystem>
 #include <optional>
 
 #include "accel/embree_device.h"
@@ -39,6 +40,10 @@ struct RenderOptions {
   SparseOptions sparse;
 };
 
+constexpr const char* kDefaultOutput = "render.png";
+
+bool is_png(const std::string& path) { return lower_extension(path) == ".png"; }
+
 int run_render(const RenderOptions& o) {
   LoadedScene loaded = load_for_command(o.scene);
   RenderSettings& render = loaded.render;
@@ -62,11 +67,9 @@ int run_render(const RenderOptions& o) {
     throw InputError("", "--sparse", "sparse sampling is for the obscurance integrator, not " + render.integrator);
   validate(render);
   validate(obscurance);
-  std::vector<std::string> outputs = o.outputs.empty() ? std::vector<std::string>{"render.png"} : o.outputs;
-  for (const std::string& out : outputs) {
-    const std::string ext = out.size() >= 4 ? out.substr(out.size() - 4) : "";
-    if (ext != ".png" && ext != ".exr") throw InputError(out, "", "unknown image format (use .png or .exr)");
-  }
+  const std::vector<std::string> outputs = o.outputs.empty() ? std::vector<std::string>{kDefaultOutput} : o.outputs;
+  for (const std::string& out : outputs)
+    if (!is_png(out) && lower_extension(out) != ".exr") throw InputError(out, "", "unknown image format (use .png or .exr)");
   const std::vector<std::string> aovs = integrator_aov_names(render.integrator);
   if (std::find(aovs.begin(), aovs.end(), o.png_aov) == aovs.end()) {
     std::string names;
@@ -74,6 +77,10 @@ int run_render(const RenderOptions& o) {
     throw InputError("", "--png-aov", "the " + render.integrator + " integrator has no AOV '" + o.png_aov +
                                           "' (it has " + names + ")");
   }
+
+  // Every file is checked before the render starts, so a long render never fails at the end.
+  for (const std::string& out : outputs) check_writable(out);
+  if (!o.stats_json.empty()) check_writable(o.stats_json);
 
   EmbreeDevice device(render.threads);
   const RayScene scene(device, loaded.scene);
@@ -85,8 +92,7 @@ int run_render(const RenderOptions& o) {
     result = render_image(scene, loaded.camera, render, obscurance, &progress);
   }
   for (const std::string& out : outputs) {
-    const bool png = out.substr(out.size() - 4) == ".png";
-    if (png) write_png(out, result.image, o.png_aov, ToneMap{o.exposure});
+    if (is_png(out)) write_png(out, result.image, o.png_aov, ToneMap{o.exposure});
     else write_image(out, result.image, ToneMap{o.exposure});
   }
   const AmbientTerm analytic = resolve_ambient(loaded.scene, obscurance);
@@ -160,6 +166,8 @@ int run_render(const RenderOptions& o) {
     if (result.sparse) stats["sparse"] = sparse_json;
     write_file_atomically(o.stats_json, stats.dump(2) + "\n");
   }
+  if (o.outputs.empty())
+    std::fprintf(stderr, "obscura: wrote %s (no -o given)\n", std::filesystem::absolute(kDefaultOutput).c_str());
   return 0;
 }
 

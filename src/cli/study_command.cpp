@@ -60,6 +60,18 @@ void parse_resolution(const std::string& text, uint32_t& width, uint32_t& height
   height = std::stoul(m[2]);
 }
 
+// Creates the output folder `out` (and the folders of `files` in it), then checks that each of
+// `files` can be written there, so a study never fails over its output after the work.
+void prepare_output_folder(const std::filesystem::path& out, std::initializer_list<const char*> files) {
+  for (const char* file : files) {
+    const std::filesystem::path path = out / file;
+    std::error_code ec;
+    std::filesystem::create_directories(path.parent_path(), ec);
+    if (ec) throw SystemError(path.parent_path().string() + ": cannot create the output folder: " + ec.message());
+    check_writable(path);
+  }
+}
+
 // Sparse against dense obscurances of the same view: pixels and rays saved, time, and the error
 // the sparse pass reports next to the error it actually has.
 int run_sparse(const StudySparseOptions& o) {
@@ -73,6 +85,8 @@ int run_sparse(const StudySparseOptions& o) {
   if (o.color_bleeding) obscurance.color_bleeding = *o.color_bleeding == "on";
   validate(obscurance);
   const SparseSettings& settings = o.sparse;
+  const std::filesystem::path out(o.out);
+  prepare_output_folder(out, {"sparse.exr", "sparse.png", "dense.png"});
   const uint64_t seed = o.seed ? *o.seed : loaded.render.seed;
   const uint32_t threads = o.threads ? *o.threads : loaded.render.threads;
   EmbreeDevice device(threads);
@@ -117,8 +131,6 @@ int run_sparse(const StudySparseOptions& o) {
   }
   const double actual = sparse.stats.interpolated ? std::sqrt(sum / sparse.stats.interpolated) : 0.0;
   const double ts = std::chrono::duration<double>(t1 - t0).count(), td = std::chrono::duration<double>(t2 - t1).count();
-  const std::filesystem::path out(o.out);
-  std::filesystem::create_directories(out);
   Image img(static_cast<int>(width), static_cast<int>(height));
   img.add_layer("sparse").pixels = sparse.w;
   img.add_layer("dense").pixels = dense.w;
@@ -173,11 +185,13 @@ int run_study(const StudyOptions& o) {
   study.threads = o.threads ? *o.threads : loaded.render.threads;
   validate(obscurance);
 
+  const std::filesystem::path out(o.out);
+  prepare_output_folder(out, {"samplers.csv", "mse_vs_time.png", "maps/scales.csv", "maps/variance.png"});
+
   EmbreeDevice device(study.threads);
   const RayScene scene(device, loaded.scene);
   Progress progress;
   cancel_on_interrupt(progress);
-  const std::filesystem::path out(o.out);
   SamplerStudyResult r;
   {
     ProgressBar bar(progress, "study", o.progress);
@@ -202,7 +216,6 @@ int run_study(const StudyOptions& o) {
   // Maps: per sample count one colour scale for every sampler (random's 99th percentile), so the
   // maps of one count compare directly; the variance map of one ray's value (fig. 4.8).
   const std::vector<bool>& mask = r.hit;
-  std::filesystem::create_directories(out / "maps");
   std::string scales = "samples,mse_map_scale_max\n";
   for (uint32_t n : study.sample_counts) {
     const SamplerStudyCell* ref = r.find("random", n);

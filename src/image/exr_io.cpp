@@ -75,7 +75,7 @@ void write_exr(const std::string& path, const Image& image) {
       file.setFrameBuffer(frame);
       file.writePixels(image.height);
     } catch (const std::exception& e) {
-      throw InputError(path, "", std::string("cannot write EXR: ") + e.what());
+      throw SystemError(path + ": cannot write EXR: " + e.what());  // the image itself was checked above
     }
   });
 }

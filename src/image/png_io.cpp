@@ -202,7 +202,7 @@ void write_png(const std::string& path, const Image& image, const std::string& l
     if (!png_image_write_to_file(&png, temp.c_str(), 0, encoded.data(), 0, nullptr)) {
       const std::string message = png.message;
       png_image_free(&png);
-      throw InputError(path, "", "cannot write PNG: " + message);
+      throw SystemError(path + ": cannot write PNG: " + message);  // the image itself was checked above
     }
   });
 }

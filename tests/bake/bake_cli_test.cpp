@@ -122,7 +122,6 @@ TEST_F(BakeCli, BadRequestsFailBeforeBakingAndWriteNothing) {
       {"--target atlas -o " + path("x.csv"), "atlas goes to"},
       {"--target vertex -o " + path("x.exr"), "need --target atlas"},
       {"-o " + path("x.obj"), "unknown output format"},
-      {"-o " + path("missing/x.csv"), "directory does not exist"},
       {"--rays 0 -o " + path("x.csv"), "--rays"},
       {"--objects nosuch -o " + path("x.csv"), "no object named 'nosuch'"},
       {"--resume -o " + path("x.csv"), "needs --checkpoint"},
@@ -136,6 +135,14 @@ TEST_F(BakeCli, BadRequestsFailBeforeBakingAndWriteNothing) {
     EXPECT_NE(r.output.find(c.message), std::string::npos) << c.args << "\n" << r.output;
     EXPECT_EQ(file_count(), 0u) << c.args;
   }
+}
+
+TEST_F(BakeCli, AnOutputThatCannotBeWrittenIsASystemErrorBeforeBaking) {
+  // tests/cli/output_check_test.cpp tries every kind of unwritable path; here the bake's message.
+  const auto r = run_obscura("bake builtin:cornell-box -o " + path("missing/x.csv"));
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("missing/x.csv: cannot write: No such file or directory"), std::string::npos) << r.output;
+  EXPECT_EQ(file_count(), 0u);
 }
 
 TEST_F(BakeCli, ResumeRefusesAFileThatIsNotACheckpoint) {

@@ -166,7 +166,7 @@ TEST_F(Cli, MalformedJsonNamesTheLine) {
 
 TEST_F(Cli, UnwritableOutputLeavesNothing) {
   const Result r = run("render builtin:cornell-box --width 8 --height 8 --spp 1 -o " + path("missing/dir/x.png"));
-  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.exit_code, 3);  // a system error: the reason is the system's
   EXPECT_NE(r.output.find("missing/dir/x.png"), std::string::npos) << r.output;
   EXPECT_TRUE(no_files_but({}));
 }

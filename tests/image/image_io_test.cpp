@@ -253,7 +253,7 @@ TEST(ImageIo, NonexistentDirectoryThrowsAndLeavesNoFile) {
   test::TempDir dir;
   const Image image = three_layers(4, 4);
   for (const char* name : {"missing/out.png", "missing/out.exr"}) {
-    EXPECT_THROW(write_image(dir.file(name), image), InputError) << name;
+    EXPECT_THROW(write_image(dir.file(name), image), SystemError) << name;
     EXPECT_FALSE(fs::exists(dir.file(name)));
   }
   EXPECT_EQ(file_count(dir.path()), 0u);

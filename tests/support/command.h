@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 namespace obscura::testing {
@@ -26,6 +27,13 @@ inline CommandResult run_command(const std::string& program, const std::string& 
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
-inline CommandResult run_obscura(const std::string& args) { return run_command(OBSCURA_BINARY, args); }
+// The binary under test: OBSCURA_BINARY, or the environment's OBSCURA_TEST_BINARY when set (to run
+// the command tests against another build, e.g. the commit before a fix).
+inline std::string obscura_binary() {
+  const char* other = std::getenv("OBSCURA_TEST_BINARY");
+  return other && *other ? other : OBSCURA_BINARY;
+}
+
+inline CommandResult run_obscura(const std::string& args) { return run_command(obscura_binary(), args); }
 
 }  // namespace obscura::testing
