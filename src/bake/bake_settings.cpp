@@ -65,20 +65,28 @@ nlohmann::json to_json(const BakeSettings& s) {
 }
 
 void validate(const BakeSettings& s) {
-  if (s.rays == 0) throw InputError("", "--rays", "must be at least 1");
-  if (s.rays > (1u << 20)) throw InputError("", "--rays", "at most 1048576 rays per element");
+  if (s.rays == 0 || s.rays > kMaxBakeRays)
+    throw InputError("", "--rays", "must be between 1 and " + std::to_string(kMaxBakeRays) + " rays per element");
+  // 0 is "the default" (resolve_bake_defaults), so the command refuses an explicit 0 itself.
   if (!(s.patch_size >= 0) || !std::isfinite(s.patch_size)) throw InputError("", "--patch-size", "must be a positive length");
   if (s.atlas.padding < 0 || s.atlas.padding > 64) throw InputError("", "--padding", "must be between 0 and 64 texels");
   if (!(s.atlas.texels_per_unit >= 0) || !std::isfinite(s.atlas.texels_per_unit))
     throw InputError("", "--texels-per-unit", "must be a positive number");
-  if (s.atlas.resolution < 0 || s.atlas.resolution > 16384)
+  if (s.atlas.texels_per_unit > 0 && s.atlas.resolution != 0)
+    throw InputError("", "--resolution", "give either --resolution or --texels-per-unit, not both");
+  if (s.atlas.resolution < 0 || s.atlas.resolution > 16384 ||
+      (s.target == BakeTarget::Atlas && s.atlas.texels_per_unit == 0 && s.atlas.resolution == 0))
     throw InputError("", "--resolution", "must be between 1 and 16384");
+  if (s.invalid_probe_rays > kMaxProbeRays)
+    throw InputError("", "--invalid-probe-rays", "at most " + std::to_string(kMaxProbeRays) + " (0: no probe)");
   if (s.target_error) {
     if (s.target == BakeTarget::Patch)
       throw InputError("", "--adaptive", "adaptive sampling is for vertex and atlas bakes (patches share rays out by area)");
     if (!(*s.target_error > 0) || !std::isfinite(*s.target_error))
       throw InputError("", "--target-error", "must be a positive number");
     if (s.max_rays < s.rays) throw InputError("", "--max-rays", "must be at least --rays (the batch size)");
+    if (s.max_rays > kMaxBakeAdaptiveRays)
+      throw InputError("", "--max-rays", "at most " + std::to_string(kMaxBakeAdaptiveRays) + " rays per element");
   }
   if (s.sparse) {
     if (s.target != BakeTarget::Atlas)

@@ -50,8 +50,15 @@ struct BakeSettings {
 // 1/32 of the largest extent of the scene's bounds (1 for an empty or flat-to-a-point scene).
 float default_patch_size(const Bounds3& bounds);
 
+// Limits beyond which a bake is refused: per element, W's rays and the validity probe's rays
+// together must fit the 32-bit ray count of BakeValues.
+inline constexpr uint32_t kMaxBakeRays = 1u << 20;           // --rays
+inline constexpr uint32_t kMaxBakeAdaptiveRays = 1u << 24;   // --max-rays
+inline constexpr uint32_t kMaxProbeRays = 1u << 16;          // --invalid-probe-rays
+
 nlohmann::json to_json(const BakeSettings& s);
-// Throws InputError naming the option for out-of-range values.
+// Throws InputError naming the option for out-of-range values. An atlas needs its resolution or
+// texel density resolved (resolve_bake_defaults); a patch size of 0 stands for the default.
 void validate(const BakeSettings& s);
 
 }  // namespace obscura

@@ -14,6 +14,7 @@
 #include "cli/commands.h"
 #include "cli/estimator_options.h"
 #include "cli/format.h"
+#include "cli/number_options.h"
 #include "cli/progress_bar.h"
 #include "cli/scene_setup.h"
 #include "cli/sparse_options.h"
@@ -64,6 +65,10 @@ BakeSettings bake_settings(const BakeOptions& o) {
   bake.atlas.uv_set = o.uv_set;
   if (o.texels_per_unit && o.resolution)
     throw InputError("", "--resolution", "give either --resolution or --texels-per-unit, not both");
+  // BakeSettings reads 0 as "the default" for these three: a 0 given here is refused, not replaced.
+  if (o.patch_size && *o.patch_size == 0) throw InputError("", "--patch-size", "must be a positive length");
+  if (o.texels_per_unit && *o.texels_per_unit == 0) throw InputError("", "--texels-per-unit", "must be a positive number");
+  if (o.resolution && *o.resolution == 0) throw InputError("", "--resolution", "must be between 1 and 16384");
   if (o.texels_per_unit) bake.atlas.texels_per_unit = *o.texels_per_unit;
   if (o.resolution) bake.atlas.resolution = *o.resolution;
   if (o.patch_size) bake.patch_size = *o.patch_size;
@@ -139,12 +144,14 @@ int run_bake_command(const BakeOptions& o) {
   if (o.threads) request.render.threads = *o.threads;
   validate(request.obscurance);
   validate(request.render);
+  print_warnings(o.estimator.warnings());
   request.bake = bake_settings(o);
   resolve_bake_defaults(loaded.scene, request.bake);
   validate(request.bake);
   const BakeSettings& bake = request.bake;
   check_outputs(o, bake.target);
   if (o.resume && o.checkpoint.empty()) throw InputError("", "--resume", "needs --checkpoint FILE");
+  if (!(o.checkpoint_interval >= 0)) throw InputError("", "--checkpoint-interval", "must be a number of seconds >= 0");
   if (bake.sparse && !o.checkpoint.empty())
     throw InputError("", "--checkpoint", "a --sparse bake is one pass over the whole atlas and cannot be checkpointed");
   request.job.checkpoint = o.checkpoint;
@@ -205,34 +212,34 @@ Command add_bake_command(CLI::App& app) {
   c->add_option("--target", o->target, join(bake_target_names()) + " (default " + o->target + ")")
       ->check(CLI::IsMember(bake_target_names()));
   c->add_option("-o,--output", o->outputs, "Output(s) by extension: " + output_formats_help());
-  c->add_option("--rays", o->rays, "Obscurance rays per element (default 64; patches: the mean, by area)");
-  c->add_option("--patch-size", o->patch_size, "Largest patch edge in world units (default: 1/32 of the scene)");
-  c->add_option("--texels-per-unit", o->texels_per_unit, "Atlas texel density (instead of --resolution)");
-  c->add_option("--resolution", o->resolution, "Atlas size in texels, square (default 1024)");
-  c->add_option("--padding", o->padding, "Texels between charts, dilated into after the bake (default 2)");
+  add_number(*c, "--rays", o->rays, "Obscurance rays per element (default 64; patches: the mean, by area)");
+  add_number(*c, "--patch-size", o->patch_size, "Largest patch edge in world units (default: 1/32 of the scene)");
+  add_number(*c, "--texels-per-unit", o->texels_per_unit, "Atlas texel density (instead of --resolution)");
+  add_number(*c, "--resolution", o->resolution, "Atlas size in texels, square, 1 to 16384 (default " + std::to_string(kDefaultAtlasResolution) + ")");
+  add_number(*c, "--padding", o->padding, "Texels between charts, dilated into after the bake, 0 to 64 (default 2)");
   c->add_option("--uv-set", o->uv_set, "Lightmap UVs: auto (default: the meshes' second UV set, else generated), 0, 1")
       ->check(CLI::IsMember({"auto", "0", "1"}));
   c->add_option("--objects", o->objects, "Bake only these objects (names, comma-separated); the rest still occlude")
       ->delimiter(',');
   c->add_flag("--ao", o->ao, "Also bake ambient occlusion (step rho, no colour, distance dmax)");
-  c->add_option("--invalid-probe-rays", o->invalid_probe_rays,
+  add_number(*c, "--invalid-probe-rays", o->invalid_probe_rays,
                 "Atlas: rays per texel that find texels inside geometry (default 16; 0: none, all valid)");
   CLI::Option* adaptive = c->add_flag(
       "--adaptive", o->adaptive,
       "Adaptive: batches of --rays until W's standard error is below --target-error (vertex, atlas; 8.3.1)");
-  CLI::Option* target = c->add_option("--target-error", o->target_error, "Standard error of W to stop at (with --adaptive)");
-  CLI::Option* max_rays = c->add_option("--max-rays", o->max_rays, "Most rays per element with --adaptive (default 1024)");
+  CLI::Option* target = add_number(*c, "--target-error", o->target_error, "Standard error of W to stop at (with --adaptive)");
+  CLI::Option* max_rays = add_number(*c, "--max-rays", o->max_rays, "Most rays per element with --adaptive (default 1024)");
   adaptive->needs(target);
   target->needs(adaptive);
   max_rays->needs(adaptive);
   o->sparse.add_to(*c, "texels");
-  c->add_option("--png-depth", o->png_depth, "PNG lightmaps: 8 (sRGB, default) or 16 (linear)");
+  add_number(*c, "--png-depth", o->png_depth, "PNG lightmaps: 8 (sRGB, default) or 16 (linear)");
   c->add_option("--preview", o->preview, "Render the baked result from the scene camera to this PNG");
   c->add_option("--stats-json", o->stats_json, "Write the summary (elements, rays, seconds, Rave, IA, settings)");
   c->add_option("--checkpoint", o->checkpoint, "Save finished work to this file while baking (removed when done)");
   c->add_flag("--resume", o->resume, "Continue from --checkpoint; the result equals an uninterrupted bake");
-  c->add_option("--checkpoint-interval", o->checkpoint_interval, "Seconds between checkpoint saves (default 30)");
-  c->add_option("--threads", o->threads, "Worker threads (default: all cores)");
+  add_number(*c, "--checkpoint-interval", o->checkpoint_interval, "Seconds between checkpoint saves (default 30)");
+  add_number(*c, "--threads", o->threads, "Worker threads (default: all cores)");
   c->add_flag("--progress", o->progress, "Draw the progress bar even when stderr is not a terminal");
   o->estimator.add_to(*c, kDefaultBakeSampler);
   return [o] { return run_bake_command(*o); };

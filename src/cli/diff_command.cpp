@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "cli/commands.h"
+#include "core/error.h"
 #include "image/image_diff.h"
 #include "image/image_io.h"
 
@@ -19,6 +20,13 @@ struct DiffOptions {
 int run_diff(const DiffOptions& o) {
   const Image a = read_image(o.a), b = read_image(o.b);
   const std::vector<LayerDiff> diffs = diff_images(a, b);
+  if (diffs.empty()) {
+    std::string names_a, names_b;
+    for (const ImageLayer& l : a.layers) names_a += (names_a.empty() ? "" : ", ") + l.name;
+    for (const ImageLayer& l : b.layers) names_b += (names_b.empty() ? "" : ", ") + l.name;
+    throw InputError(o.a, "", "no layer in common with " + o.b + " (" + o.a + " has " + names_a + "; " + o.b +
+                                  " has " + names_b + ")");
+  }
   if (o.json) {
     nlohmann::json out = nlohmann::json::array();
     for (const LayerDiff& d : diffs)
@@ -28,8 +36,7 @@ int run_diff(const DiffOptions& o) {
     std::printf("%s\n", out.dump(2).c_str());
     return 0;
   }
-  if (diffs.empty()) std::printf("no layers in common\n");
-  else std::printf("%-14s %14s %14s %14s\n", "layer", "MSE", "RMSE", "mean rel err");
+  std::printf("%-14s %14s %14s %14s\n", "layer", "MSE", "RMSE", "mean rel err");
   for (const LayerDiff& d : diffs)
     std::printf("%-14s %14.6g %14.6g %14.6g%s\n", d.layer.c_str(), d.mse, d.rmse, d.mean_relative_error,
                 d.nonfinite ? "  (non-finite pixels skipped)" : "");

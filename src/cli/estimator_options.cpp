@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "cli/format.h"
+#include "cli/number_options.h"
 #include "core/error.h"
 #include "obscurance/falloff.h"
 #include "obscurance/nondiffuse.h"
@@ -48,31 +49,34 @@ Vec3 parse_vec3(const std::string& text, const std::string& option) {
 
 void EstimatorOptions::add_to(CLI::App& app, const std::string& default_sampler) {
   const ObscuranceSettings d;
-  app.add_option("--dmax", dmax, "Maximum obscurance distance (default: 0.4 x the scene's largest extent)");
+  add_number(app, "--dmax", dmax, "Maximum obscurance distance (default: 0.4 x the scene's largest extent)");
   app.add_option("--rho", rho, "Falloff rho(d): " + join(falloff_names()) + " (default " + d.rho + "; step is ambient occlusion)")
       ->check(CLI::IsMember(falloff_names()));
   app.add_option("--color-bleeding", color_bleeding, "Colour bleeding, eq. 4.1: on (default) or off")
       ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--sampler", sampler, "Point set: " + join(sampler_names()) + " (default " + default_sampler + ")")
       ->check(CLI::IsMember(sampler_names()));
-  app.add_option("--seed", seed, "Random seed (default 0); the same seed gives the same result on any thread count");
-  app.add_option("--ambient-intensity", ambient_intensity, "Override IA (r,g,b radiance), eq. 3.3/4.2");
-  app.add_option("--average-reflectivity", average_reflectivity, "Override Rave (r,g,b), eq. 3.4");
+  add_number(app, "--seed", seed, "Random seed (default 0); the same seed gives the same result on any thread count");
+  app.add_option("--ambient-intensity", ambient_intensity, "Override IA (r,g,b radiance, >= 0), eq. 3.3/4.2")
+      ->check(number_list({1, 3}, "r,g,b or one number"));
+  app.add_option("--average-reflectivity", average_reflectivity, "Override Rave (r,g,b, >= 0; above 1 warns), eq. 3.4")
+      ->check(number_list({1, 3}, "r,g,b or one number"));
   app.add_option("--nondiffuse", nondiffuse,
                  "Obscurance rays meeting mirrors/glass (6.2.2): " + join(nondiffuse_policy_names()) + " (default " +
                      d.nondiffuse + ")")
       ->check(CLI::IsMember(nondiffuse_policy_names()));
-  app.add_option("--translucent-occluder", translucent_occluder,
-                 "R(Q) of a translucent occluder as a fraction of Rave, 0 (black) to 1 (Rave); default 0.5")
-      ->check(CLI::Range(0.0f, 1.0f));
+  add_number(app, "--translucent-occluder", translucent_occluder,
+             "R(Q) of a translucent occluder as a fraction of Rave, 0 (black) to 1 (Rave); default 0.5");
   app.add_option("--ambient", ambient, "Ambient term (4.6): " + join(ambient_mode_names()) + " (default " + d.ambient + ")")
       ->check(CLI::IsMember(ambient_mode_names()));
-  app.add_option("--lightshot-paths", lightshot_paths, "Light paths shot for --ambient lightshot / --expand-direct (default 100000)")
-      ->check(CLI::PositiveNumber);
+  add_number(app, "--lightshot-paths", lightshot_paths,
+             "Light paths shot for --ambient lightshot / --expand-direct (default " + std::to_string(d.lightshot_paths) + ")");
   app.add_flag("--expand-direct", expand_direct,
                "Important secondary reflectors (4.4): virtual point lights from light-shot first hits add the first bounce; IA keeps the later ones");
-  app.add_option("--vpls", vpls, "Virtual point lights for --expand-direct (default 256)")->check(CLI::PositiveNumber);
-  app.add_option("--vpl-samples", vpl_samples, "VPLs visited per shading point, an unbiased systematic subset (default 32; 0 = all)");
+  add_number(app, "--vpls", vpls, "Virtual point lights for --expand-direct (default " + std::to_string(d.vpls) + ")");
+  add_number(app, "--vpl-samples", vpl_samples,
+             "VPLs visited per shading point, an unbiased systematic subset (default " + std::to_string(d.vpl_samples) +
+                 "; 0 = all)");
 }
 
 void EstimatorOptions::apply(ObscuranceSettings& obscurance, RenderSettings& render) const {
@@ -90,6 +94,12 @@ void EstimatorOptions::apply(ObscuranceSettings& obscurance, RenderSettings& ren
   if (expand_direct) obscurance.expand_direct = true;
   if (vpls) obscurance.vpls = *vpls;
   if (vpl_samples) obscurance.vpl_samples = *vpl_samples;
+}
+
+std::vector<std::string> EstimatorOptions::warnings() const {
+  ObscuranceSettings given;  // only what the command line gave, so a scene file's values are not blamed on it
+  if (average_reflectivity) given.average_reflectivity = parse_rgb(*average_reflectivity, "--average-reflectivity");
+  return doubtful_settings(given);
 }
 
 }  // namespace obscura::cli

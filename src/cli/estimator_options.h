@@ -6,6 +6,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/vec.h"
 #include "render/settings.h"
@@ -26,6 +27,8 @@ struct EstimatorOptions {
   void add_to(CLI::App& app, const std::string& default_sampler = "halton");
   // Overrides the fields of `obscurance` / `render` that were given on the command line.
   void apply(ObscuranceSettings& obscurance, RenderSettings& render) const;
+  // doubtful_settings() of the values given on the command line (Rave above 1), for warnings.
+  std::vector<std::string> warnings() const;
 };
 
 // "r,g,b" or a single number; throws InputError naming `option`.

@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "cli/commands.h"
+#include "cli/number_options.h"
 #include "cli/scene_setup.h"
 #include "accel/embree_device.h"
 #include "accel/ray_scene.h"
@@ -21,6 +22,9 @@ struct InfoOptions {
 };
 
 int run_info(const InfoOptions& o) {
+  ObscuranceSettings shooting;  // render's --lightshot-paths, with the same check
+  shooting.lightshot_paths = o.lightshot_paths;
+  validate(shooting);
   const LoadedScene loaded = load_for_command(o.scene);
   const Scene& scene = loaded.scene;
   const Bounds3 bounds = scene.bounds();
@@ -109,8 +113,7 @@ Command add_info_command(CLI::App& app) {
   CLI::App* c = app.add_subcommand("info", "Print a scene's triangles, bounds, materials, lights, Rave and IA");
   c->add_option("scene", o->scene, "Scene: builtin:NAME, a .json scene, or a mesh file")->required();
   c->add_flag("--json", o->json, "Print JSON");
-  c->add_option("--lightshot-paths", o->lightshot_paths, "Light paths for the light-shot ambient term (default 100000)")
-      ->check(CLI::PositiveNumber);
+  add_number(*c, "--lightshot-paths", o->lightshot_paths, "Light paths for the light-shot ambient term (default 100000)");
   return [o] { return run_info(*o); };
 }
 

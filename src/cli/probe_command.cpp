@@ -1,10 +1,12 @@
 // obscura probe SCENE --point --normal: the estimator at one surface point, as JSON.
+#include <cmath>
 #include <cstdio>
 
 #include "accel/embree_device.h"
 #include "accel/ray_scene.h"
 #include "cli/commands.h"
 #include "cli/estimator_options.h"
+#include "cli/number_options.h"
 #include "cli/scene_setup.h"
 #include "core/error.h"
 #include "core/json_values.h"
@@ -25,12 +27,22 @@ struct ProbeOptions {
 int run_probe(const ProbeOptions& o) {
   LoadedScene loaded = load_for_command(o.scene);
   o.estimator.apply(loaded.obscurance, loaded.render);
-  loaded.obscurance.rays = o.rays;
   validate(loaded.obscurance);
+  validate(loaded.render);
+  print_warnings(o.estimator.warnings());
+  if (o.rays == 0 || o.rays > kMaxObscuranceRays)  // the render's --obs-rays limit
+    throw InputError("", "--rays", "must be between 1 and " + std::to_string(kMaxObscuranceRays));
+  loaded.obscurance.rays = o.rays;
   const Vec3 p = parse_vec3(o.point, "--point");
-  Vec3 n = parse_vec3(o.normal, "--normal");
-  if (length(n) == 0) throw InputError("", "--normal", "must not be zero");
-  n = normalize(n);
+  // Embree refuses (asserts on) ray origins beyond +-1.8e18.
+  constexpr float kMaxCoordinate = 1e18f;
+  if (!(std::abs(p.x) <= kMaxCoordinate && std::abs(p.y) <= kMaxCoordinate && std::abs(p.z) <= kMaxCoordinate))
+    throw InputError("", "--point", "coordinates must lie within +-1e18");
+  const Vec3 given = parse_vec3(o.normal, "--normal");
+  // In double: a float's squared length overflows for components past 1e19 and underflows below 1e-19.
+  const double nx = given.x, ny = given.y, nz = given.z, len = std::sqrt(nx * nx + ny * ny + nz * nz);
+  if (!(len > 0)) throw InputError("", "--normal", "must not be zero");
+  const Vec3 n(float(nx / len), float(ny / len), float(nz / len));
   EmbreeDevice device;
   const RayScene scene(device, loaded.scene);
   std::optional<LightShotAmbient> shot;  // --ambient lightshot (4.6); VPLs are not used by the probe
@@ -63,9 +75,11 @@ Command add_probe_command(CLI::App& app) {
   auto o = std::make_shared<ProbeOptions>();
   CLI::App* c = app.add_subcommand("probe", "Estimate the obscurance W at one surface point (prints JSON)");
   c->add_option("scene", o->scene, "Scene: builtin:NAME, a .json scene, or a mesh file")->required();
-  c->add_option("--point", o->point, "Surface point x,y,z")->required();
-  c->add_option("--normal", o->normal, "Surface normal x,y,z (normalised for you)")->required();
-  c->add_option("--rays", o->rays, "Obscurance rays (default 1024)")->check(CLI::PositiveNumber);
+  c->add_option("--point", o->point, "Surface point x,y,z")->required()->check(number_list({3}, "x,y,z"));
+  c->add_option("--normal", o->normal, "Surface normal x,y,z (normalised for you)")
+      ->required()
+      ->check(number_list({3}, "x,y,z"));
+  add_number(*c, "--rays", o->rays, "Obscurance rays (default 1024)");
   o->estimator.add_to(*c);
   return [o] { return run_probe(*o); };
 }

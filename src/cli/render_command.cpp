@@ -8,6 +8,7 @@
 #include "cli/commands.h"
 #include "cli/estimator_options.h"
 #include "cli/format.h"
+#include "cli/number_options.h"
 #include "cli/progress_bar.h"
 #include "cli/scene_setup.h"
 #include "cli/sparse_options.h"
@@ -19,6 +20,7 @@
 #include "render/render_job.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace obscura::cli {
 
@@ -41,6 +43,8 @@ struct RenderOptions {
 };
 
 constexpr const char* kDefaultOutput = "render.png";
+// 2^64 already turns any radiance white; beyond 2^127 the scale itself is infinite.
+constexpr int kMaxExposure = 64;
 
 bool is_png(const std::string& path) { return lower_extension(path) == ".png"; }
 
@@ -67,6 +71,10 @@ int run_render(const RenderOptions& o) {
     throw InputError("", "--sparse", "sparse sampling is for the obscurance integrator, not " + render.integrator);
   validate(render);
   validate(obscurance);
+  print_warnings(o.estimator.warnings());
+  if (!(std::abs(o.exposure) <= kMaxExposure))
+    throw InputError("", "--exposure", "must be between -" + std::to_string(kMaxExposure) + " and " +
+                                           std::to_string(kMaxExposure) + " stops");
   const std::vector<std::string> outputs = o.outputs.empty() ? std::vector<std::string>{kDefaultOutput} : o.outputs;
   for (const std::string& out : outputs)
     if (!is_png(out) && lower_extension(out) != ".exr") throw InputError(out, "", "unknown image format (use .png or .exr)");
@@ -181,23 +189,25 @@ Command add_render_command(CLI::App& app) {
   c->add_option("--integrator", o->integrator,
                  join(integrator_names()) + " (default " + RenderSettings{}.integrator + ")")
       ->check(CLI::IsMember(integrator_names()));
-  c->add_option("--spp", o->spp, "Primary samples per pixel (default 8)");
-  c->add_option("--obs-rays", o->obs_rays, "Obscurance rays per hit (default 5; ao: rays per sample, default 1)");
-  c->add_option("--threads", o->threads, "Worker threads (default: all cores)");
-  c->add_option("--width", o->width, "Image width (default 800)");
-  c->add_option("--height", o->height, "Image height (default 600)");
-  c->add_option("--max-depth", o->max_depth, "Specular recursion depth (default 6) / path tracer's path length cap");
-  c->add_option("--ao-distance", o->ao_distance, "ao integrator's maxdistance (default: dmax)");
+  add_number(*c, "--spp", o->spp, "Primary samples per pixel (default 8)");
+  add_number(*c, "--obs-rays", o->obs_rays, "Obscurance rays per hit (default 5; ao: rays per sample, default 1)");
+  add_number(*c, "--threads", o->threads, "Worker threads (default: all cores)");
+  add_number(*c, "--width", o->width, "Image width (default 800)");
+  add_number(*c, "--height", o->height, "Image height (default 600)");
+  add_number(*c, "--max-depth", o->max_depth, "Specular recursion depth (default 6) / path tracer's path length cap");
+  add_number(*c, "--ao-distance", o->ao_distance, "ao integrator's maxdistance (default 0: dmax)");
   c->add_option("-o,--output", o->outputs, "Output image(s): .png (tone-mapped final) and/or .exr (all AOVs)");
   c->add_option("--stats-json", o->stats_json, "Write timing and ray counts as JSON");
-  c->add_option("--exposure", o->exposure, "PNG exposure in stops (default 0)");
+  add_number(*c, "--exposure", o->exposure,
+             "PNG exposure in stops, " + std::to_string(-kMaxExposure) + " to " + std::to_string(kMaxExposure) +
+                 " (default 0)");
   c->add_option("--png-aov", o->png_aov, "AOV written to PNG outputs (default final; e.g. obscurance, indirect)");
   c->add_flag("--progress", o->progress, "Draw the progress bar even when stderr is not a terminal");
   CLI::Option* adaptive =
       c->add_flag("--adaptive", o->adaptive, "Adaptive obscurances: batches of --obs-rays until the standard error of W "
                                              "is below --target-error (section 8.3.1)");
-  CLI::Option* target = c->add_option("--target-error", o->target_error, "Standard error of W to stop at (with --adaptive)");
-  CLI::Option* max_rays = c->add_option("--max-rays", o->max_rays, "Most obscurance rays per hit with --adaptive (default 256)");
+  CLI::Option* target = add_number(*c, "--target-error", o->target_error, "Standard error of W to stop at (with --adaptive)");
+  CLI::Option* max_rays = add_number(*c, "--max-rays", o->max_rays, "Most obscurance rays per hit with --adaptive (default 256)");
   adaptive->needs(target);
   target->needs(adaptive);
   max_rays->needs(adaptive);

@@ -12,12 +12,20 @@ LoadedScene load_for_command(const std::string& path) {
   LoadedScene loaded{load_scene(path), {}, {}, {}};
   const nlohmann::json& settings = loaded.scene.settings;
   check_known_keys(settings, "", {"render", "obscurance"}, loaded.scene.source);
-  if (settings.contains("render")) read_settings(settings["render"], "/render", loaded.scene.source, loaded.render);
-  if (settings.contains("obscurance"))
-    read_settings(settings["obscurance"], "/obscurance", loaded.scene.source, loaded.obscurance);
+  const std::string& file = loaded.scene.source;
+  if (settings.contains("render")) read_settings(settings["render"], "/render", file, loaded.render);
+  if (settings.contains("obscurance")) read_settings(settings["obscurance"], "/obscurance", file, loaded.obscurance);
+  // The blocks' ranges, with the very checks the options get, naming the file and key.
+  validate(loaded.render, SettingOrigin{file, "/render"});
+  validate(loaded.obscurance, SettingOrigin{file, "/obscurance"});
   loaded.camera = loaded.scene.camera ? *loaded.scene.camera : frame_bounds(loaded.scene.bounds());
   print_warnings(loaded.scene);
+  print_warnings(doubtful_settings(loaded.obscurance, SettingOrigin{file, "/obscurance"}));
   return loaded;
+}
+
+void print_warnings(const std::vector<std::string>& lines) {
+  for (const std::string& line : lines) std::fprintf(stderr, "obscura: warning: %s\n", line.c_str());
 }
 
 void print_warnings(const Scene& scene) {

@@ -10,6 +10,7 @@
 #include "accel/ray_scene.h"
 #include "cli/commands.h"
 #include "cli/format.h"
+#include "cli/number_options.h"
 #include "cli/progress_bar.h"
 #include "cli/scene_setup.h"
 #include "core/atomic_file.h"
@@ -77,18 +78,22 @@ void prepare_output_folder(const std::filesystem::path& out, std::initializer_li
 int run_sparse(const StudySparseOptions& o) {
   uint32_t width = 0, height = 0;
   parse_resolution(o.resolution, width, height);
-  if (o.rays == 0) throw InputError("", "--obs-rays", "must be at least 1");
+  validate(o.sparse, SettingOrigin{});  // before the scene load; the options are --spacing, ...
   LoadedScene loaded = load_for_command(o.scene);
   ObscuranceSettings& obscurance = loaded.obscurance;
   if (o.dmax) obscurance.dmax = *o.dmax;
   if (o.rho) obscurance.rho = *o.rho;
   if (o.color_bleeding) obscurance.color_bleeding = *o.color_bleeding == "on";
-  validate(obscurance);
+  obscurance.rays = o.rays;
+  validate(obscurance, SettingOrigin{});
+  if (o.threads) loaded.render.threads = *o.threads;
+  if (o.seed) loaded.render.seed = *o.seed;
+  validate(loaded.render);
   const SparseSettings& settings = o.sparse;
   const std::filesystem::path out(o.out);
   prepare_output_folder(out, {"sparse.exr", "sparse.png", "dense.png"});
-  const uint64_t seed = o.seed ? *o.seed : loaded.render.seed;
-  const uint32_t threads = o.threads ? *o.threads : loaded.render.threads;
+  const uint64_t seed = loaded.render.seed;
+  const uint32_t threads = loaded.render.threads;
   EmbreeDevice device(threads);
   const RayScene scene(device, loaded.scene);
   const float dmax = obscurance.dmax ? *obscurance.dmax : default_dmax(scene.bounds());
@@ -164,12 +169,7 @@ float percentile99(const std::vector<float>& values, const std::vector<bool>& ma
 
 int run_study(const StudyOptions& o) {
   SamplerStudySettings study;
-  std::smatch m;
-  static const std::regex size_re("([0-9]{1,5})x([0-9]{1,5})");
-  if (!std::regex_match(o.resolution, m, size_re))
-    throw InputError("", "--resolution", "'" + o.resolution + "' is not WIDTHxHEIGHT (e.g. 160x120)");
-  study.width = std::stoul(m[1]);
-  study.height = std::stoul(m[2]);
+  parse_resolution(o.resolution, study.width, study.height);
   study.samplers = o.samplers;
   study.sample_counts = o.samples;
   study.runs = o.runs;
@@ -184,6 +184,8 @@ int run_study(const StudyOptions& o) {
   study.seed = o.seed ? *o.seed : loaded.render.seed;
   study.threads = o.threads ? *o.threads : loaded.render.threads;
   validate(obscurance);
+  loaded.render.threads = study.threads;
+  validate(loaded.render);  // the thread count, checked as render's
 
   const std::filesystem::path out(o.out);
   prepare_output_folder(out, {"samplers.csv", "mse_vs_time.png", "maps/scales.csv", "maps/variance.png"});
@@ -298,40 +300,40 @@ Command add_study_command(CLI::App& app) {
   study->require_subcommand(1);
   CLI::App* c = study->add_subcommand("samplers", "MSE against time of every hemisphere sampler (fig. 4.5-4.8)");
   c->add_option("scene", o->scene, "Scene: builtin:NAME, a .json scene, or a mesh file")->required();
-  c->add_option("--samples", o->samples, "Obscurance rays per hit, comma-separated (default 4,9,16,25,36)")
+  add_number(*c, "--samples", o->samples, "Obscurance rays per hit, comma-separated (default 4,9,16,25,36)")
       ->delimiter(',');
   c->add_option("--samplers", o->samplers, "Samplers to compare, comma-separated: " + join(sampler_names()) + " (default: all)")
       ->delimiter(',')
       ->check(CLI::IsMember(sampler_names()));
-  c->add_option("--runs", o->runs, "Images per sampler and count, each with its own seed (default 10)");
-  c->add_option("--reference-rays", o->reference_rays, "Stratified rays per hit of the reference (default 4096)");
+  add_number(*c, "--runs", o->runs, "Images per sampler and count, each with its own seed (default 10)");
+  add_number(*c, "--reference-rays", o->reference_rays, "Stratified rays per hit of the reference (default 4096)");
   c->add_option("--resolution", o->resolution, "Image size WIDTHxHEIGHT (default 160x120)");
-  c->add_option("--dmax", o->dmax, "Maximum obscurance distance (default: 0.4 x the scene's largest extent)");
+  add_number(*c, "--dmax", o->dmax, "Maximum obscurance distance (default: 0.4 x the scene's largest extent)");
   c->add_option("--rho", o->rho, "Falloff rho(d): " + join(falloff_names()) + " (default " + ObscuranceSettings{}.rho + ")")
       ->check(CLI::IsMember(falloff_names()));
   c->add_option("--color-bleeding", o->color_bleeding, "on (default) or off")->check(CLI::IsMember({"on", "off"}));
-  c->add_option("--seed", o->seed, "Base seed (default 0); run k uses a seed derived from (seed, k)");
-  c->add_option("--threads", o->threads, "Worker threads (default: all cores)");
+  add_number(*c, "--seed", o->seed, "Base seed (default 0); run k uses a seed derived from (seed, k)");
+  add_number(*c, "--threads", o->threads, "Worker threads (default: all cores)");
   c->add_option("--out", o->out, "Output folder, also the reference cache (default ./study)");
   c->add_flag("--progress", o->progress, "Draw the progress bar even when stderr is not a terminal");
 
   CLI::App* sp = study->add_subcommand("sparse", "Sparse obscurances (8.3.1) against the dense image of one view");
   sp->add_option("scene", so->scene, "Scene: builtin:NAME, a .json scene, or a mesh file")->required();
-  sp->add_option("--obs-rays", so->rays, "Rays per estimate (default 64)");
+  add_number(*sp, "--obs-rays", so->rays, "Rays per estimate (default 64)");
   sp->add_option("--sampler", so->sampler, "Point set: " + join(sampler_names()) + " (default " + so->sampler + ")")
       ->check(CLI::IsMember(sampler_names()));
   sp->add_option("--resolution", so->resolution, "Image size WIDTHxHEIGHT (default 320x240)");
-  sp->add_option("--spacing", so->sparse.spacing, "Coarsest cell size in pixels, a power of two (default 8)");
-  sp->add_option("--normal-tolerance", so->sparse.normal_tolerance, "1 - cos of the normal angle a cell may span (default 0.03)");
-  sp->add_option("--distance-tolerance", so->sparse.distance_tolerance, "Corner distance a cell may span / dmax (default 0.3)");
-  sp->add_option("--value-tolerance", so->sparse.value_tolerance, "W difference a cell may span (default 0.1)");
-  sp->add_option("--validation", so->sparse.validation, "Interpolated pixels also estimated to measure the error (default 400)");
-  sp->add_option("--dmax", so->dmax, "Maximum obscurance distance");
+  add_number(*sp, "--spacing", so->sparse.spacing, "Coarsest cell size in pixels, a power of two (default 8)");
+  add_number(*sp, "--normal-tolerance", so->sparse.normal_tolerance, "1 - cos of the normal angle a cell may span (default 0.03)");
+  add_number(*sp, "--distance-tolerance", so->sparse.distance_tolerance, "Corner distance a cell may span / dmax (default 0.3)");
+  add_number(*sp, "--value-tolerance", so->sparse.value_tolerance, "W difference a cell may span (default 0.1)");
+  add_number(*sp, "--validation", so->sparse.validation, "Interpolated pixels also estimated to measure the error (default 400)");
+  add_number(*sp, "--dmax", so->dmax, "Maximum obscurance distance");
   sp->add_option("--rho", so->rho, "Falloff rho(d): " + join(falloff_names()) + " (default " + ObscuranceSettings{}.rho + ")")
       ->check(CLI::IsMember(falloff_names()));
   sp->add_option("--color-bleeding", so->color_bleeding, "on (default) or off")->check(CLI::IsMember({"on", "off"}));
-  sp->add_option("--seed", so->seed, "Seed (default 0)");
-  sp->add_option("--threads", so->threads, "Worker threads (default: all cores)");
+  add_number(*sp, "--seed", so->seed, "Seed (default 0)");
+  add_number(*sp, "--threads", so->threads, "Worker threads (default: all cores)");
   sp->add_option("--out", so->out, "Output folder (default ./study-sparse)");
   sp->add_flag("--progress", so->progress, "Draw the progress bar even when stderr is not a terminal");
   return [o, so, sp] { return sp->parsed() ? run_sparse(*so) : run_study(*o); };

@@ -36,15 +36,15 @@ nlohmann::json to_json(const SparseSettings& s) {
           {"validation", s.validation}};
 }
 
-void validate(const SparseSettings& s) {
+void validate(const SparseSettings& s, const SettingOrigin& origin) {
   if (s.spacing == 0 || (s.spacing & (s.spacing - 1)) != 0 || s.spacing > 1024)
-    throw InputError("", "--sparse-spacing", "must be a power of two up to 1024");
+    throw origin.error("spacing", "spacing", "must be a power of two up to 1024");
   if (!(s.normal_tolerance >= 0 && s.normal_tolerance <= 2))
-    throw InputError("", "--sparse-normal-tolerance", "must be in [0, 2] (1 - cos of the largest angle)");
+    throw origin.error("normal_tolerance", "normal-tolerance", "must be in [0, 2] (1 - cos of the largest angle)");
   if (!(s.distance_tolerance >= 0) || !std::isfinite(s.distance_tolerance))
-    throw InputError("", "--sparse-distance-tolerance", "must be a number >= 0 (a fraction of dmax)");
+    throw origin.error("distance_tolerance", "distance-tolerance", "must be a number >= 0 (a fraction of dmax)");
   if (!(s.value_tolerance >= 0) || !std::isfinite(s.value_tolerance))
-    throw InputError("", "--sparse-value-tolerance", "must be a number >= 0");
+    throw origin.error("value_tolerance", "value-tolerance", "must be a number >= 0");
 }
 
 nlohmann::json SparseStats::to_json() const {

@@ -28,6 +28,7 @@
 
 #include "core/progress.h"
 #include "core/rgb.h"
+#include "core/setting_origin.h"
 #include "core/vec.h"
 
 namespace obscura {
@@ -43,8 +44,9 @@ struct SparseSettings {
 // Strict: unknown keys throw InputError naming `file` and the key path under `path`.
 void read_settings(const nlohmann::json& j, const std::string& path, const std::string& file, SparseSettings& s);
 nlohmann::json to_json(const SparseSettings& s);
-// Throws InputError naming the command-line option for out-of-range values.
-void validate(const SparseSettings& s);
+// Throws InputError for out-of-range values, naming the key of a scene file's sparse block or the
+// command-line option (--sparse-spacing, ...: `origin`'s prefix and the setting's name).
+void validate(const SparseSettings& s, const SettingOrigin& origin = {"", "", "--sparse-"});
 
 // One grid point: the surface it stands for.
 struct SparsePoint {

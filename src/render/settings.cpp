@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <type_traits>
 
 #include "core/error.h"
 #include "core/json_keys.h"
@@ -17,8 +19,19 @@ namespace {
 
 template <typename T>
 T get(const nlohmann::json& j, const std::string& key, const std::string& path, const std::string& file) {
+  const nlohmann::json& v = j.at(key);
+  // nlohmann converts -1 to 4294967295 and 2.5 to 2 without a word: counts must be whole numbers
+  // that fit.
+  if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
+    const bool fits = std::is_unsigned_v<T> ? v.is_number_unsigned() && v.get<uint64_t>() <= std::numeric_limits<T>::max()
+                                            : v.is_number_integer();
+    if (!fits)
+      throw InputError(file, "key " + path + "/" + key,
+                       "expected a whole number" + std::string(std::is_unsigned_v<T> ? " >= 0" : "") + " up to " +
+                           std::to_string(std::numeric_limits<T>::max()) + ", got " + v.dump());
+  }
   try {
-    return j.at(key).get<T>();
+    return v.get<T>();
   } catch (const nlohmann::json::exception&) {
     throw InputError(file, "key " + path + "/" + key, "wrong type");
   }
@@ -121,39 +134,76 @@ NonDiffuseSettings nondiffuse_settings(const ObscuranceSettings& s) {
   return n;
 }
 
-void validate(const ObscuranceSettings& s) {
-  if (s.rays == 0) throw InputError("", "obs-rays", "must be at least 1");
-  if (s.dmax && !(std::isfinite(*s.dmax) && *s.dmax > 0)) throw InputError("", "dmax", "must be a positive number");
-  make_falloff(s.rho);  // throws with the list of names
-  parse_nondiffuse_policy(s.nondiffuse);  // likewise
-  if (!(s.translucent_occluder >= 0 && s.translucent_occluder <= 1))
-    throw InputError("", "translucent_occluder", "must be in [0, 1] (0 = black, 1 = Rave)");
-  const std::vector<std::string> ambients = ambient_mode_names();
-  if (std::find(ambients.begin(), ambients.end(), s.ambient) == ambients.end())
-    throw InputError("", "ambient", "unknown ambient term '" + s.ambient + "' (choose " + join(ambients) + ")");
-  if (s.lightshot_paths == 0) throw InputError("", "lightshot_paths", "must be at least 1");
-  if (s.vpls == 0) throw InputError("", "vpls", "must be at least 1");
-  if (s.target_error && !(std::isfinite(*s.target_error) && *s.target_error > 0))
-    throw InputError("", "target-error", "must be a positive number");
-  if (s.target_error && s.max_rays < s.rays)
-    throw InputError("", "max-rays", "must be at least the batch size (--obs-rays, " + std::to_string(s.rays) + ")");
-  if (s.target_error && s.max_rays / s.rays > 1u << 20)
-    throw InputError("", "max-rays", "at most 2^20 batches per hit");
-  if (s.sparse) validate(*s.sparse);
-  if (s.sparse && s.target_error)
-    throw InputError("", "--sparse", "sparse and adaptive sampling do not combine (the cache holds one fixed-ray W per pixel)");
+namespace {
+
+// `value` must be one of `names` (a registry's).
+void check_name(const std::string& value, const std::vector<std::string>& names, const std::string& what,
+                const std::string& key, const std::string& option, const SettingOrigin& origin) {
+  if (std::find(names.begin(), names.end(), value) == names.end())
+    throw origin.error(key, option, "unknown " + what + " '" + value + "' (choose " + join(names) + ")");
 }
 
-void validate(const RenderSettings& s) {
-  integrator_aov_names(s.integrator);  // throws with the list of names
-  if (s.width == 0 || s.height == 0 || s.width > 32768 || s.height > 32768)
-    throw InputError("", "width/height", "must be between 1 and 32768");
-  if (s.spp == 0) throw InputError("", "spp", "must be at least 1");
-  if (s.max_depth == 0 || s.max_depth > 1024) throw InputError("", "max_depth", "must be between 1 and 1024");
+void check_colour(const std::optional<Rgb>& c, const std::string& key, const std::string& option,
+                  const SettingOrigin& origin) {
+  if (c && !(c->is_finite() && c->r >= 0 && c->g >= 0 && c->b >= 0))
+    throw origin.error(key, option, "colour components must be finite and >= 0");
+}
+
+}  // namespace
+
+void validate(const ObscuranceSettings& s, const SettingOrigin& origin) {
+  if (s.rays == 0 || s.rays > kMaxObscuranceRays)
+    throw origin.error("rays", "obs-rays", "must be between 1 and " + std::to_string(kMaxObscuranceRays));
+  if (s.dmax && !(std::isfinite(*s.dmax) && *s.dmax > 0)) throw origin.error("dmax", "dmax", "must be a positive number");
+  check_name(s.rho, falloff_names(), "falloff", "rho", "rho", origin);
+  check_name(s.nondiffuse, nondiffuse_policy_names(), "non-diffuse policy", "nondiffuse", "nondiffuse", origin);
+  check_colour(s.average_reflectivity, "average_reflectivity", "average-reflectivity", origin);
+  check_colour(s.ambient_intensity, "ambient_intensity", "ambient-intensity", origin);
+  if (!(s.translucent_occluder >= 0 && s.translucent_occluder <= 1))
+    throw origin.error("translucent_occluder", "translucent-occluder", "must be in [0, 1] (0 = black, 1 = Rave)");
+  check_name(s.ambient, ambient_mode_names(), "ambient term", "ambient", "ambient", origin);
+  if (s.lightshot_paths == 0) throw origin.error("lightshot_paths", "lightshot-paths", "must be at least 1");
+  if (s.vpls == 0) throw origin.error("vpls", "vpls", "must be at least 1");
+  if (s.target_error && !(std::isfinite(*s.target_error) && *s.target_error > 0))
+    throw origin.error("target_error", "target-error", "must be a positive number");
+  if (s.target_error && s.max_rays < s.rays)
+    throw origin.error("max_rays", "max-rays",
+                       "must be at least the batch size (" + origin.name("rays", "obs-rays") + ", " +
+                           std::to_string(s.rays) + ")");
+  if (s.target_error && s.max_rays / s.rays > 1u << 20)
+    throw origin.error("max_rays", "max-rays", "at most 2^20 batches per hit");
+  if (s.sparse) validate(*s.sparse, origin.nested("sparse", origin.option_prefix + "sparse-"));
+  if (s.sparse && s.target_error)
+    throw origin.error("sparse", "sparse",
+                       "sparse and adaptive sampling do not combine (the cache holds one fixed-ray W per pixel)");
+}
+
+std::vector<std::string> doubtful_settings(const ObscuranceSettings& s, const SettingOrigin& origin) {
+  std::vector<std::string> lines;
+  if (s.average_reflectivity && s.average_reflectivity->max_component() > 1)
+    lines.push_back(origin.name("average_reflectivity", "average-reflectivity") +
+                    ": a reflectivity above 1 reflects more light than it receives; IA's series 1 / (1 - Rave) "
+                    "(eq. 4.2) is then computed with Rave clamped below 1, and open directions weigh more than 1");
+  return lines;
+}
+
+void validate(const RenderSettings& s, const SettingOrigin& origin) {
+  check_name(s.integrator, integrator_names(), "integrator", "integrator", "integrator", origin);
+  for (const auto& [key, value] : {std::pair<const char*, uint32_t>{"width", s.width}, {"height", s.height}})
+    if (value == 0 || value > kMaxImageSide)
+      throw origin.error(key, key, "must be between 1 and " + std::to_string(kMaxImageSide));
+  if (uint64_t(s.width) * s.height > kMaxImagePixels)
+    throw origin.error("width", "width",
+                       std::to_string(s.width) + " x " + std::to_string(s.height) + " is more than " +
+                           std::to_string(kMaxImagePixels) + " pixels (about 20 GB of AOVs)");
+  if (s.spp == 0) throw origin.error("spp", "spp", "must be at least 1");
+  check_name(s.sampler, sampler_names(), "sampler", "sampler", "sampler", origin);
+  if (s.threads > kMaxThreads)
+    throw origin.error("threads", "threads", "at most " + std::to_string(kMaxThreads) + " (0: all cores)");
+  if (s.max_depth == 0 || s.max_depth > 1024) throw origin.error("max_depth", "max-depth", "must be between 1 and 1024");
   if (s.max_path_length == 0 || s.max_path_length > 65536)
-    throw InputError("", "max_path_length", "must be between 1 and 65536");
-  if (!(s.ao_distance >= 0)) throw InputError("", "ao_distance", "must be >= 0");
-  make_sampler(s.sampler, 1, 0);  // throws with the list of names
+    throw origin.error("max_path_length", "max-depth", "must be between 1 and 65536");
+  if (!(s.ao_distance >= 0)) throw origin.error("ao_distance", "ao-distance", "must be >= 0 (0: dmax)");
 }
 
 }  // namespace obscura

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/rgb.h"
+#include "core/setting_origin.h"
 #include "obscurance/nondiffuse.h"
 #include "obscurance/sparse_grid.h"
 
@@ -70,8 +71,18 @@ std::vector<std::string> ambient_mode_names();
 // The estimator's view of the non-diffuse settings (the policy name parsed; throws InputError).
 NonDiffuseSettings nondiffuse_settings(const ObscuranceSettings& s);
 
-// Validates ranges (spp > 0, dmax > 0, names known); throws InputError naming the setting.
-void validate(const ObscuranceSettings& s);
-void validate(const RenderSettings& s);
+// Limits beyond which a setting is refused rather than attempted.
+inline constexpr uint32_t kMaxObscuranceRays = 1u << 20;  // rays per hit (and per adaptive batch)
+inline constexpr uint32_t kMaxThreads = 1024;             // Embree's thread pool crashes at 10^5
+inline constexpr uint32_t kMaxImageSide = 32768;
+inline constexpr uint64_t kMaxImagePixels = uint64_t{1} << 28;  // 16384^2: six float AOVs take 19 GB
+
+// Validates ranges (spp > 0, dmax > 0, finite colours, names known); throws InputError naming the
+// setting where `origin` says it was given: the scene file and key, or the command-line option.
+// The command line checks its values with the same functions as the scene files' blocks.
+void validate(const ObscuranceSettings& s, const SettingOrigin& origin = {});
+void validate(const RenderSettings& s, const SettingOrigin& origin = {});
+// Values that are allowed but probably not meant (Rave above 1), one line each for warnings.
+std::vector<std::string> doubtful_settings(const ObscuranceSettings& s, const SettingOrigin& origin = {});
 
 }  // namespace obscura

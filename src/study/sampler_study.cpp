@@ -139,13 +139,16 @@ const SamplerStudyCell* SamplerStudyResult::find(const std::string& sampler, uin
 
 void validate(const SamplerStudySettings& s) {
   for (const std::string& name : s.samplers) make_sampler(name, 1, 0);  // throws with the list of names
-  if (s.sample_counts.empty()) throw InputError("", "samples", "give at least one sample count");
+  if (s.sample_counts.empty()) throw InputError("", "--samples", "give at least one sample count");
   for (uint32_t n : s.sample_counts)
-    if (n == 0) throw InputError("", "samples", "sample counts must be at least 1");
-  if (s.runs < 2) throw InputError("", "runs", "at least 2 runs are needed for an error estimate");
+    if (n == 0 || n > kMaxObscuranceRays)
+      throw InputError("", "--samples", "sample counts must be between 1 and " + std::to_string(kMaxObscuranceRays));
+  if (s.runs < 2) throw InputError("", "--runs", "at least 2 runs are needed for an error estimate");
   if (s.width == 0 || s.height == 0 || s.width > 16384 || s.height > 16384)
-    throw InputError("", "resolution", "width and height must be between 1 and 16384");
-  if (s.reference_rays < 64) throw InputError("", "reference-rays", "the reference needs at least 64 rays");
+    throw InputError("", "--resolution", "width and height must be between 1 and 16384");
+  if (s.reference_rays < 64 || s.reference_rays > kMaxObscuranceRays)
+    throw InputError("", "--reference-rays",
+                     "the reference needs between 64 and " + std::to_string(kMaxObscuranceRays) + " rays");
 }
 
 SamplerStudyResult run_sampler_study(const RayScene& scene, const Camera& camera, const SamplerStudySettings& in,

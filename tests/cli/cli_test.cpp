@@ -124,7 +124,7 @@ TEST_F(Cli, NonDiffuseAndLightShotOptions) {
   EXPECT_GT(j["lightshot"]["area_reached"].get<double>(), 0);
   EXPECT_EQ(run("render builtin:cornell-box --nondiffuse mirror").exit_code, 2);
   EXPECT_EQ(run("render builtin:cornell-box --ambient radiosity").exit_code, 2);
-  EXPECT_EQ(run("render builtin:cornell-box --translucent-occluder 2").exit_code, 2);
+  EXPECT_EQ(run("render builtin:cornell-box --translucent-occluder 2").exit_code, 1);  // out of range
   write("bad.json", R"({"version": 1, "obscurance": {"nondiffuse": "mirror"},
                         "objects": [{"quad": {"corner": [0,0,0], "edge_u": [1,0,0], "edge_v": [0,0,1]}}]})");
   const Result bad = run("render " + path("bad.json") + " -o " + path("x.png"));
