@@ -209,7 +209,7 @@ Command add_bake_command(CLI::App& app) {
   CLI::App* c = app.add_subcommand("bake", "Bake obscurance maps: per vertex, per patch or into a lightmap atlas");
   c->add_option("scene", o->scene, "Scene: builtin:NAME, a .json scene, or a mesh file (.obj .ply .gltf .glb)")
       ->required();
-  c->add_option("--target", o->target, join(bake_target_names()) + " (default " + o->target + ")")
+  c->add_option("--target", o->target, "The elements that get a value (default " + o->target + ")")
       ->check(CLI::IsMember(bake_target_names()));
   c->add_option("-o,--output", o->outputs, "Output(s) by extension: " + output_formats_help());
   add_number(*c, "--rays", o->rays, "Obscurance rays per element (default 64; patches: the mean, by area)");

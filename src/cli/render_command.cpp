@@ -186,8 +186,7 @@ Command add_render_command(CLI::App& app) {
   CLI::App* c = app.add_subcommand("render", "Render a scene (obscurances, path tracing or ambient occlusion)");
   c->add_option("scene", o->scene, "Scene: builtin:NAME, a .json scene, or a mesh file (.obj .ply .gltf .glb)")
       ->required();
-  c->add_option("--integrator", o->integrator,
-                 join(integrator_names()) + " (default " + RenderSettings{}.integrator + ")")
+  c->add_option("--integrator", o->integrator, "What to render (default " + RenderSettings{}.integrator + ")")
       ->check(CLI::IsMember(integrator_names()));
   add_number(*c, "--spp", o->spp, "Primary samples per pixel (default 8)");
   add_number(*c, "--obs-rays", o->obs_rays, "Obscurance rays per hit (default 5; ao: rays per sample, default 1)");
@@ -201,7 +200,9 @@ Command add_render_command(CLI::App& app) {
   add_number(*c, "--exposure", o->exposure,
              "PNG exposure in stops, " + std::to_string(-kMaxExposure) + " to " + std::to_string(kMaxExposure) +
                  " (default 0)");
-  c->add_option("--png-aov", o->png_aov, "AOV written to PNG outputs (default final; e.g. obscurance, indirect)");
+  c->add_option("--png-aov", o->png_aov,
+                 "AOV written to PNG outputs (default final; the obscurance integrator's: " +
+                     join(integrator_aov_names(RenderSettings{}.integrator)) + ")");
   c->add_flag("--progress", o->progress, "Draw the progress bar even when stderr is not a terminal");
   CLI::Option* adaptive =
       c->add_flag("--adaptive", o->adaptive, "Adaptive obscurances: batches of --obs-rays until the standard error of W "

@@ -91,6 +91,25 @@ TEST(RegistryNames, ReadmeSynopsisMatchesTheRegistries) {
   }
 }
 
+// docs/scene-format.md lists the names a scene's settings blocks take as (`a`, `b`, `c`).
+TEST(RegistryNames, SceneFormatListsMatchTheRegistries) {
+  const fs::path doc = fs::path(OBSCURA_TEST_DATA).parent_path().parent_path() / "docs" / "scene-format.md";
+  std::ifstream in(doc);
+  ASSERT_TRUE(in) << doc;
+  std::stringstream text;
+  text << in.rdbuf();
+  const struct {
+    const char* key;
+    std::vector<std::string> names;
+  } lists[] = {{"integrator", obscura::integrator_names()},
+               {"sampler", obscura::sampler_names()},
+               {"rho", obscura::falloff_names()}};
+  for (const auto& l : lists) {
+    const std::string shown = "`" + std::string(l.key) + "` (`" + join(l.names, "`, `") + "`)";
+    EXPECT_NE(text.str().find(shown), std::string::npos) << "docs/scene-format.md does not show " << shown;
+  }
+}
+
 // The bake's formats: one exporter per extension, each holding some target, and every one of
 // them accepted by the command for the targets it holds and refused (before baking) otherwise.
 TEST(RegistryNames, BakeOutputsFollowTheExporterTable) {
