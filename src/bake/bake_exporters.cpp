@@ -5,6 +5,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/file_extension.h"
 #include "image/image_io.h"
 
 namespace obscura {
@@ -61,8 +62,7 @@ std::string extension_list(Keep keep) {
 std::span<const BakeExporter> bake_exporters() { return kExporters; }
 
 const BakeExporter& bake_exporter_for(const std::string& path, BakeTarget target) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::string ext = lower_extension(path);
   const bool atlas = target == BakeTarget::Atlas;
   for (const BakeExporter& e : kExporters) {
     if (ext != e.extension) continue;

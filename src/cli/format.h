@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "core/file_extension.h"
+
 namespace obscura::cli {
 
 // 1234567 -> "1.23M", 12345 -> "12.3k".
@@ -24,13 +26,6 @@ inline std::string join(const std::vector<std::string>& names, const std::string
   std::string out;
   for (const std::string& n : names) out += (out.empty() ? "" : separator) + n;
   return out;
-}
-
-// "out/A.PNG" -> ".png": file formats are chosen case-insensitively.
-inline std::string lower_extension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext;
 }
 
 }  // namespace obscura::cli

@@ -7,17 +7,11 @@
 #include <fstream>
 
 #include "core/error.h"
+#include "core/file_extension.h"
 
 namespace obscura {
 
 namespace {
-
-std::string lower_extension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext;
-}
 
 constexpr char unknown_format[] = "unknown image format (use .png or .exr)";
 

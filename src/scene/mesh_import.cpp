@@ -21,6 +21,7 @@
 #include <utility>
 
 #include "core/error.h"
+#include "core/file_extension.h"
 #include "image/tone_map.h"
 
 namespace obscura {
@@ -61,8 +62,7 @@ bool is_blank(const std::string& path) {
 // read), in the file's material order; 1 where absent. Empty for other formats or unreadable JSON
 // (assimp reports those problems itself).
 std::vector<float> gltf_emissive_strengths(const std::string& path) {
-  std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  const std::string ext = lower_extension(path);
   if (ext != ".gltf" && ext != ".glb") return {};
   std::ifstream in(path, std::ios::binary);
   std::string text;

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "core/error.h"
+#include "core/file_extension.h"
 #include "scene/auto_camera.h"
 #include "scene/builtin_scenes.h"
 #include "scene/mesh_import.h"
@@ -29,10 +30,7 @@ Scene load_scene(const std::string& path_or_builtin) {
   if (!std::filesystem::exists(path, ec)) throw InputError(path_or_builtin, "", "no such file");
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path_or_builtin, "", "not a regular file");
 
-  std::string extension = path.extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (extension == ".json") {
+  if (lower_extension(path) == ".json") {
     Scene scene = parse_scene_json(path_or_builtin);
     if (!scene.camera) scene.camera = frame_bounds(scene.bounds());
     return scene;
