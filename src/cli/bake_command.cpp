@@ -28,9 +28,9 @@ namespace {
 
 struct BakeOptions {
   std::string scene;
-  std::string target = "vertex";
+  std::string target = bake_target_name(BakeSettings{}.target);
   std::vector<std::string> outputs;
-  uint32_t rays = 64;
+  uint32_t rays = BakeSettings{}.rays;
   std::optional<float> patch_size, texels_per_unit;
   std::optional<int> resolution;  // neither it nor texels_per_unit: kDefaultAtlasResolution
   int padding = 2;
@@ -41,7 +41,7 @@ struct BakeOptions {
   std::string preview, stats_json, checkpoint;
   bool resume = false, progress = false;
   double checkpoint_interval = 30;
-  uint32_t invalid_probe_rays = 16;
+  uint32_t invalid_probe_rays = BakeSettings{}.invalid_probe_rays;
   bool adaptive = false;
   std::optional<float> target_error;
   std::optional<uint32_t> max_rays;
@@ -212,7 +212,7 @@ Command add_bake_command(CLI::App& app) {
   c->add_option("--target", o->target, "The elements that get a value (default " + o->target + ")")
       ->check(CLI::IsMember(bake_target_names()));
   c->add_option("-o,--output", o->outputs, "Output(s) by extension: " + output_formats_help());
-  add_number(*c, "--rays", o->rays, "Obscurance rays per element (default 64; patches: the mean, by area)");
+  add_number(*c, "--rays", o->rays, "Obscurance rays per element (default " + std::to_string(o->rays) + "; patches: the mean, by area)");
   add_number(*c, "--patch-size", o->patch_size, "Largest patch edge in world units (default: 1/32 of the scene)");
   add_number(*c, "--texels-per-unit", o->texels_per_unit, "Atlas texel density (instead of --resolution)");
   add_number(*c, "--resolution", o->resolution, "Atlas size in texels, square, 1 to 16384 (default " + std::to_string(kDefaultAtlasResolution) + ")");
@@ -223,7 +223,8 @@ Command add_bake_command(CLI::App& app) {
       ->delimiter(',');
   c->add_flag("--ao", o->ao, "Also bake ambient occlusion (step rho, no colour, distance dmax)");
   add_number(*c, "--invalid-probe-rays", o->invalid_probe_rays,
-                "Atlas: rays per texel that find texels inside geometry (default 16; 0: none, all valid)");
+                "Atlas: rays per texel that find texels inside geometry (default " +
+                    std::to_string(o->invalid_probe_rays) + "; 0: none, all valid)");
   CLI::Option* adaptive = c->add_flag(
       "--adaptive", o->adaptive,
       "Adaptive: batches of --rays until W's standard error is below --target-error (vertex, atlas; 8.3.1)");

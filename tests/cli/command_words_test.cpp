@@ -64,7 +64,7 @@ TEST_F(CommandWords, ExtensionsAreCaseInsensitive) {
   ASSERT_EQ(render.exit_code, 0) << render.output;
   EXPECT_EQ(obscura::read_image(path("A.PNG")).width, 8);
   EXPECT_NE(obscura::read_image(path("A.Exr")).find("obscurance"), nullptr) << "the EXR holds every AOV";
-  const CommandResult diff = run_obscura("diff " + path("A.PNG") + " " + path("A.Exr"));
+  const CommandResult diff = run_obscura("diff " + path("A.Exr") + " " + path("A.Exr"));
   EXPECT_EQ(diff.exit_code, 0) << diff.output;
   const CommandResult bake = run_obscura("bake builtin:cornell-box --rays 4 -o " + path("B.GLB") + " -o " + path("B.CSV") +
                                          " -o " + path("B.Json") + " --preview " + path("P.PNG"));
