@@ -22,11 +22,27 @@
 
 #include "core/error.h"
 #include "image/tone_map.h"
+#include "scene/mesh_file_checks.h"
+#include "scene/ply_reader.h"
 
 namespace obscura {
 namespace {
 
 namespace fs = std::filesystem;
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+std::string read_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot open file");
+  std::string bytes(std::istreambuf_iterator<char>(in), {});
+  if (in.bad()) throw InputError(path, "", "cannot read file");
+  return bytes;
+}
 
 Transform to_transform(const aiMatrix4x4& m) {
   return Transform::from_rows({{{m.a1, m.a2, m.a3, m.a4}, {m.b1, m.b2, m.b3, m.b4}, {m.c1, m.c2, m.c3, m.c4}}});
@@ -61,8 +77,7 @@ bool is_blank(const std::string& path) {
 // read), in the file's material order; 1 where absent. Empty for other formats or unreadable JSON
 // (assimp reports those problems itself).
 std::vector<float> gltf_emissive_strengths(const std::string& path) {
-  std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  const std::string ext = lower_extension(path);
   if (ext != ".gltf" && ext != ".glb") return {};
   std::ifstream in(path, std::ios::binary);
   std::string text;
@@ -299,12 +314,52 @@ TriangleMesh convert_mesh(const aiMesh& m, size_t& skipped) {
   return out;
 }
 
+// PLY goes through our own reader (scene/ply_reader.h), never assimp: one object named after the
+// file, one material (PLY has none; `comment TextureFile` names a colour texture).
+size_t import_ply_file(const std::string& path, const MeshImportOptions& options, Scene& scene) {
+  PlyMesh ply = parse_ply(read_bytes(path), path, scene.warnings);
+  std::string name = fs::path(path).stem().string();
+  if (name.empty()) name = "mesh";
+  SceneObject object{name, std::move(ply.mesh), 0};
+  clean_mesh(object.mesh, path + " mesh '" + name + "'", scene.warnings);
+  if (object.mesh.indices.empty()) throw InputError(path, "", "no triangles in file");
+  object.mesh.apply(options.transform);
+  if (options.material_override) {
+    object.material = *options.material_override;
+  } else {
+    Material m;
+    m.name = "default";
+    if (!ply.texture_file.empty() && !object.mesh.uvs.empty()) {
+      const fs::path texture = fs::path(path).parent_path() / ply.texture_file;
+      std::error_code ec;
+      if (!fs::is_regular_file(texture, ec)) {
+        scene.warnings.add("textures not found (material colour used)", texture.string());
+      } else {
+        try {
+          m.color_texture = std::make_shared<const Texture>(load_texture(texture.string()));
+          m.color = Rgb(1.0f);
+        } catch (const InputError& e) {
+          scene.warnings.add("textures that could not be decoded (material colour used)", e.what());
+        }
+      }
+    }
+    object.material = scene.add_material(std::move(m));
+  }
+  scene.objects.push_back(std::move(object));
+  return 1;
+}
+
 }  // namespace
 
 size_t import_mesh_file(const std::string& path, const MeshImportOptions& options, Scene& scene) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec) || !std::ifstream(path, std::ios::binary))
     throw InputError(path, "", "cannot open file");
+  const std::string ext = lower_extension(path);
+  if (ext == ".ply") return import_ply_file(path, options, scene);
+  // Only the formats checked there reach assimp, and assimp picks its reader by their extension
+  // (it tries signatures only for extensions it does not know).
+  check_mesh_file(path, ext);
 
   Assimp::Importer importer;  // no DefaultLogger is created, so assimp stays silent
   importer.SetPropertyBool(AI_CONFIG_IMPORT_NO_SKELETON_MESHES, true);
