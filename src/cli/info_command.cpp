@@ -8,6 +8,7 @@
 #include "core/json_values.h"
 #include "render/light_shooting.h"
 #include "obscurance/ambient.h"
+#include "render/ambient_term.h"
 #include "render/render_job.h"
 
 namespace obscura::cli {
@@ -42,10 +43,17 @@ int run_info(const InfoOptions& o) {
                          {"translucent", m.translucent}, {"translucency", m.back_obscurance_factor()}, {"ior", m.ior}, {"emission", to_json_array(m.emission)},
                          {"triangles", use[i]}});
   }
-  const AmbientTerm with_cb = compute_ambient(scene, true), without_cb = compute_ambient(scene, false);
-  // Light shooting (4.6) beside the analytic eq. 3.3 / 4.2 estimate.
   EmbreeDevice device;
   const RayScene ray_scene(device, scene);
+  // The ambient term render and bake use with the scene's settings, in each colour-bleeding mode.
+  const auto ambient_used = [&](bool color_bleeding) {
+    ObscuranceSettings settings = loaded.obscurance;
+    settings.color_bleeding = color_bleeding;
+    std::optional<LightShotAmbient> unused;
+    return resolve_ambient(ray_scene, settings, loaded.render.seed, &unused);
+  };
+  const AmbientTerm with_cb = ambient_used(true), without_cb = ambient_used(false);
+  // Light shooting (4.6) beside the analytic eq. 3.3 / 4.2 estimate.
   const LightShotAmbient shot = shoot_from_lights(ray_scene, o.lightshot_paths, 0, 0);
   nlohmann::json info = {
       {"scene", scene.source},
@@ -60,6 +68,7 @@ int run_info(const InfoOptions& o) {
       {"Rave", to_json_array(with_cb.average_reflectivity)},
       {"IA", {{"color_bleeding", to_json_array(with_cb.ambient_intensity)},
               {"no_color_bleeding", to_json_array(without_cb.ambient_intensity)}}},
+      {"IA_source", ambient_source_name(with_cb.source)},
       {"default_dmax", default_dmax(bounds)},
       {"lightshot", to_json(shot)},
       {"warnings", scene.warnings.summary()}};
@@ -85,9 +94,10 @@ int run_info(const InfoOptions& o) {
   std::printf("total area   %.6g\n", with_cb.total_area);
   std::printf("Rave         (%.4f %.4f %.4f)\n", with_cb.average_reflectivity.r, with_cb.average_reflectivity.g,
               with_cb.average_reflectivity.b);
-  std::printf("IA           (%.4f %.4f %.4f) with colour bleeding, (%.4f %.4f %.4f) without\n",
+  std::printf("IA           (%.4f %.4f %.4f) with colour bleeding, (%.4f %.4f %.4f) without (%s)\n",
               with_cb.ambient_intensity.r, with_cb.ambient_intensity.g, with_cb.ambient_intensity.b,
-              without_cb.ambient_intensity.r, without_cb.ambient_intensity.g, without_cb.ambient_intensity.b);
+              without_cb.ambient_intensity.r, without_cb.ambient_intensity.g, without_cb.ambient_intensity.b,
+              ambient_source_name(with_cb.source));
   if (shot.valid()) {
     std::printf("light shot   %u paths: Rave (%.4f %.4f %.4f), IA (%.4f %.4f %.4f) with colour bleeding, "
                 "(%.4f %.4f %.4f) without; area reached %.6g of %.6g\n",

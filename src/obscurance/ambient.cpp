@@ -20,6 +20,23 @@ Rgb ambient_intensity(Rgb rave, Rgb emitted, double total_area, bool color_bleed
   return ia;
 }
 
+const char* ambient_source_name(AmbientSource source) {
+  switch (source) {
+    case AmbientSource::kOverride: return "override";
+    case AmbientSource::kLightShot: return "light shot";
+    case AmbientSource::kOpenAmbient: return "open ambient";
+    case AmbientSource::kAnalytic: return "analytic";
+  }
+  return "analytic";
+}
+
+Rgb ambient_intensity_for_open_light(Rgb open_light, Rgb rave, bool color_bleeding) {
+  if (!color_bleeding) return open_light;
+  Rgb ia;
+  for (int c = 0; c < 3; ++c) ia[c] = rave[c] > 0 ? open_light[c] / rave[c] : 0.0f;
+  return ia;
+}
+
 Rgb ambient_intensity_after_first_bounce(Rgb rave, Rgb ia) {
   Rgb later;
   for (int c = 0; c < 3; ++c) later[c] = std::clamp(rave[c], 0.0f, kMaxReflectivity) * ia[c];

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "render/ambient_term.h"
 #include "render/integrator.h"
 #include "render/light_set.h"
 #include "render/obscurance_integrator.h"
@@ -33,45 +34,6 @@ float default_dmax(const Bounds3& bounds) {
   const float extent = max_component(bounds.diagonal());
   return extent > 0 ? 0.4f * extent : 1.0f;
 }
-
-AmbientTerm resolve_ambient(const Scene& scene, const ObscuranceSettings& settings) {
-  AmbientTerm a = compute_ambient(scene, settings.color_bleeding);
-  if (settings.average_reflectivity) {
-    a.average_reflectivity = *settings.average_reflectivity;
-    a.ambient_intensity = ambient_intensity(a.average_reflectivity, a.emitted, a.total_area, settings.color_bleeding);
-  }
-  if (settings.ambient_intensity) a.ambient_intensity = *settings.ambient_intensity;
-  return a;
-}
-
-AmbientTerm resolve_ambient(const RayScene& scene, const ObscuranceSettings& settings, uint64_t seed,
-                            std::optional<LightShotAmbient>* shot) {
-  AmbientTerm a = resolve_ambient(scene.scene(), settings);
-  shot->reset();
-  if (settings.ambient != "lightshot" && !settings.expand_direct) return a;
-  *shot = shoot_from_lights(scene, settings.lightshot_paths, hash_combine(seed, 0x4c53), settings.vpls);
-  if (settings.ambient == "lightshot" && (*shot)->valid()) {
-    if (!settings.average_reflectivity) a.average_reflectivity = (*shot)->average_reflectivity;
-    if (!settings.ambient_intensity)
-      a.ambient_intensity = settings.color_bleeding ? (*shot)->ambient_intensity
-                                                    : (*shot)->ambient_intensity_no_color_bleeding;
-  }
-  if (!settings.expand_direct) (*shot)->vpls.clear();
-  return a;
-}
-
-namespace {
-
-// With --expand-direct the VPLs add the first bounce explicitly, so the ambient term keeps only
-// the later bounces (an explicit IA override is left as given).
-Rgb ambient_beside_vpls(const AmbientTerm& a, const ObscuranceSettings& settings, const LightShotAmbient& shot) {
-  if (settings.ambient_intensity) return a.ambient_intensity;
-  if (settings.ambient == "lightshot" && shot.valid())
-    return settings.color_bleeding ? shot.later_ambient_intensity : shot.later_ambient_intensity_no_color_bleeding;
-  return ambient_intensity_after_first_bounce(a.average_reflectivity, a.ambient_intensity);
-}
-
-}  // namespace
 
 RenderResult render_image(const RayScene& scene, const Camera& camera, const RenderSettings& render,
                           const ObscuranceSettings& obscurance, Progress* progress) {

@@ -9,6 +9,7 @@
 #include "core/progress.h"
 #include "image/image.h"
 #include "obscurance/ambient.h"
+#include "render/ambient_term.h"
 #include "render/light_shooting.h"
 #include "render/ray_counts.h"
 #include "render/settings.h"
@@ -30,14 +31,6 @@ struct RenderResult {
 // dmax used when the user gives none: 0.4 of the scene's largest extent (the dissertation finds a
 // quarter to a half of the scene's size best, 4.3).
 float default_dmax(const Bounds3& bounds);
-
-// Rave and IA as the render will use them: computed from the scene (eq. 3.3/3.4/4.2) unless the
-// settings override them.
-AmbientTerm resolve_ambient(const Scene& scene, const ObscuranceSettings& settings);
-// The same with light shooting where the settings ask for it (`shot` receives the light-shot
-// estimates, and keeps the virtual point lights when expand_direct is on).
-AmbientTerm resolve_ambient(const RayScene& scene, const ObscuranceSettings& settings, uint64_t seed,
-                            std::optional<LightShotAmbient>* shot);
 
 // Renders `scene` from `camera`. `progress` may be null; if its cancel flag is set the job stops
 // and throws Cancelled. With obscurance.sparse a cache pass over the pixel-centre hits comes

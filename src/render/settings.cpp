@@ -39,7 +39,7 @@ Rgb get_rgb(const nlohmann::json& j, const std::string& key, const std::string& 
 
 void read_settings(const nlohmann::json& j, const std::string& path, const std::string& file, ObscuranceSettings& s) {
   check_known_keys(j, path,
-                   {"rays", "dmax", "rho", "color_bleeding", "average_reflectivity", "ambient_intensity", "nondiffuse",
+                   {"rays", "dmax", "rho", "color_bleeding", "average_reflectivity", "ambient_intensity", "open_ambient", "nondiffuse",
                     "translucent_occluder", "ambient", "lightshot_paths", "expand_direct", "vpls", "vpl_samples", "target_error",
                     "max_rays", "sparse"},
                    file);
@@ -49,6 +49,7 @@ void read_settings(const nlohmann::json& j, const std::string& path, const std::
   if (j.contains("color_bleeding")) s.color_bleeding = get<bool>(j, "color_bleeding", path, file);
   if (j.contains("average_reflectivity")) s.average_reflectivity = get_rgb(j, "average_reflectivity", path, file);
   if (j.contains("ambient_intensity")) s.ambient_intensity = get_rgb(j, "ambient_intensity", path, file);
+  if (j.contains("open_ambient")) s.open_ambient = get_rgb(j, "open_ambient", path, file);
   if (j.contains("nondiffuse")) s.nondiffuse = get<std::string>(j, "nondiffuse", path, file);
   if (j.contains("translucent_occluder")) s.translucent_occluder = get<float>(j, "translucent_occluder", path, file);
   if (j.contains("ambient")) s.ambient = get<std::string>(j, "ambient", path, file);
@@ -87,6 +88,7 @@ nlohmann::json to_json(const ObscuranceSettings& s) {
   if (s.dmax) j["dmax"] = *s.dmax;
   if (s.average_reflectivity) j["average_reflectivity"] = to_json_array(*s.average_reflectivity);
   if (s.ambient_intensity) j["ambient_intensity"] = to_json_array(*s.ambient_intensity);
+  if (s.open_ambient) j["open_ambient"] = to_json_array(*s.open_ambient);
   j["nondiffuse"] = s.nondiffuse;
   j["translucent_occluder"] = s.translucent_occluder;
   j["ambient"] = s.ambient;

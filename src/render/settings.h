@@ -21,6 +21,10 @@ struct ObscuranceSettings {
   bool color_bleeding = true;      // eq. 4.1 (on) or eq. 3.1 (off)
   std::optional<Rgb> average_reflectivity;  // override Rave (eq. 3.4)
   std::optional<Rgb> ambient_intensity;     // override IA (eq. 3.3 / 4.2)
+  // The ambient light arriving at an open point, instead of eq. 3.3 / 4.2 (scenes that are not
+  // enclosures; mesh files without emitters get 0.5): IA is chosen per colour-bleeding mode so
+  // that an open point's indirect light is R(P) x open_ambient in both (render/ambient_term.h).
+  std::optional<Rgb> open_ambient;
   // Obscurance rays meeting mirrors, glass and translucent surfaces (6.2.2, obscurance/nondiffuse.h).
   std::string nondiffuse = "reflect-sum";   // reflect-distance | reflect-sum | ambient
   float translucent_occluder = 0.5f;        // R(Q) of a translucent occluder, as a fraction of Rave

@@ -52,10 +52,13 @@ Scene load_scene(const std::string& path_or_builtin) {
   scene.directional_lights.push_back({normalize(Vec3(-0.4f, -1.0f, -0.3f)), Rgb(2.0f)});
   // Eq. 3.3/4.2 describe light bouncing inside an enclosure; around an isolated model almost all
   // of it escapes and the formula overestimates IA several times (a white image). Without
-  // emitters of its own, a bare model gets a fixed sky-like ambient intensity instead.
+  // emitters of its own, a bare model gets a fixed sky-like light instead: 0.5 arriving at every
+  // open point, which render/ambient_term.h turns into the IA of each colour-bleeding mode (an
+  // IA of 0.5 in both made colour-bled models 1 / Rave times darker). Not an IA override, so
+  // --ambient lightshot still replaces it with the directional light's own bounce light.
   bool emits = false;
   for (const SceneObject& o : scene.objects) emits = emits || scene.materials[o.material].is_emissive();
-  if (!emits) scene.settings["obscurance"]["ambient_intensity"] = 0.5;
+  if (!emits) scene.settings["obscurance"]["open_ambient"] = kMeshFileOpenAmbient;
   return scene;
 }
 
