@@ -11,7 +11,7 @@ set(OBSCURA_FUZZ_SANITIZE -fsanitize=address,undefined -fno-sanitize-recover=und
 target_compile_options(obscura_lib PRIVATE -fsanitize=fuzzer-no-link ${OBSCURA_FUZZ_SANITIZE})
 target_link_options(obscura_lib INTERFACE -fsanitize=address,undefined)
 
-foreach(reader scene_json mesh_import image texture)
+foreach(reader scene_json mesh_import image texture settings checkpoint)
   add_executable(${reader}_fuzzer ${reader}_fuzzer.cpp lsan_suppressions.cpp)
   target_link_libraries(${reader}_fuzzer PRIVATE obscura_lib)
   target_compile_options(${reader}_fuzzer PRIVATE -fsanitize=fuzzer ${OBSCURA_FUZZ_SANITIZE})

@@ -12,6 +12,7 @@ C = os.path.join(HERE, "corpus")
 def put(reader, name, data):
     if isinstance(data, str):
         data = data.encode()
+    os.makedirs(os.path.join(C, reader), exist_ok=True)
     with open(os.path.join(C, reader, name), "wb") as f:
         f.write(data)
 
@@ -151,3 +152,82 @@ js = json.dumps(gltf(None)).encode()
 js += b" " * (-len(js) % 4)
 glb = struct.pack("<I4s", len(js), b"JSON") + js + struct.pack("<I4s", len(buffer), b"BIN\0") + buffer
 put("mesh_import", "tri.glb", b"b" + struct.pack("<III", 0x46546C67, 2, 12 + len(glb)) + glb)
+
+# PLY beyond the basics: big-endian with normals and a tristrip, per-face texcoords with a texture
+# comment, an element obscura skips, a quad and a two-vertex face
+put("mesh_import", "big_endian_strip.ply", b"p" + b"ply\nformat binary_big_endian 1.0\ncomment made by hand\n"
+    b"element vertex 4\nproperty double x\nproperty double y\nproperty double z\nproperty short nx\n"
+    b"property short ny\nproperty short nz\nelement tristrips 1\nproperty list int int vertex_indices\nend_header\n" +
+    b"".join(struct.pack(">3d3h", *v) for v in [(0, 0, 0, 0, 0, 1), (1, 0, 0, 0, 0, 1), (0, 1, 0, 0, 0, 1), (1, 1, 0, 0, 0, 1)]) +
+    struct.pack(">i5i", 5, 0, 1, 2, -1, 3))
+put("mesh_import", "texcoords_quad.ply", "p" + "ply\nformat ascii 1.0\ncomment TextureFile checker.png\n"
+    "element vertex 4\nproperty float x\nproperty float y\nproperty float z\nproperty float s\nproperty float t\n"
+    "element face 2\nproperty list uchar int vertex_indices\nproperty list uchar float texcoord\n"
+    "element edge 1\nproperty int vertex1\nproperty int vertex2\nend_header\n"
+    "0 0 0 0 0\n1 0 0 1 0\n1 1 0 1 1\n0 1 0 0 1\n4 0 1 2 3 8 0 0 1 0 1 1 0 1\n2 0 1 0\n0 1\n")
+
+# FBX: the smallest files assimp reads a triangle from, binary (zlib and raw arrays) and ascii
+def fbx_binary(compress):
+    def prop(t, v):
+        if t == "L": return b"L" + struct.pack("<q", v)
+        if t == "I": return b"I" + struct.pack("<i", v)
+        if t == "S": return b"S" + struct.pack("<I", len(v)) + v
+        raw = struct.pack("<%d%s" % (len(v), t), *v)
+        data = zlib.compress(raw) if compress else raw
+        return t.encode() + struct.pack("<III", len(v), 1 if compress else 0, len(data)) + data
+    def node(n, offset):
+        name, props, children = n
+        p = b"".join(prop(*x) for x in props)
+        pos = offset + 13 + len(name) + len(p)
+        body = b""
+        for c in children:
+            b = node(c, pos)
+            body += b
+            pos += len(b)
+        if children:
+            body += b"\0" * 13
+        return struct.pack("<IIIB", offset + 13 + len(name) + len(p) + len(body), len(props), len(p), len(name)) + \
+            name.encode() + p + body
+    top = [("FBXHeaderExtension", [], [("FBXHeaderVersion", [("I", 1003)], []), ("FBXVersion", [("I", 7400)], [])]),
+           ("Objects", [], [("Geometry", [("L", 100), ("S", b"tri\0\1Geometry"), ("S", b"Mesh")],
+                             [("Vertices", [("d", [0, 0, 0, 1, 0, 0, 0, 1, 0])], []),
+                              ("PolygonVertexIndex", [("i", [0, 1, -3])], [])]),
+                            ("Model", [("L", 200), ("S", b"tri\0\1Model"), ("S", b"Mesh")], [("Version", [("I", 232)], [])])]),
+           ("Connections", [], [("C", [("S", b"OO"), ("L", 200), ("L", 0)], []),
+                                ("C", [("S", b"OO"), ("L", 100), ("L", 200)], [])])]
+    out = b"Kaydara FBX Binary  \0\x1a\0" + struct.pack("<I", 7400)
+    for n in top:
+        out += node(n, len(out))
+    return out + b"\0" * 13
+put("mesh_import", "tri_zlib.fbx", b"f" + fbx_binary(True))
+put("mesh_import", "tri_raw.fbx", b"f" + fbx_binary(False))
+put("mesh_import", "tri_ascii.fbx", "f" + "; FBX 7.4.0 project file\nFBXHeaderExtension:  {\n\tFBXHeaderVersion: 1003\n"
+    "\tFBXVersion: 7400\n}\nObjects:  {\n\tGeometry: 100, \"Geometry::tri\", \"Mesh\" {\n\t\tVertices: *9 {\n"
+    "\t\t\ta: 0,0,0,1,0,0,0,1,0\n\t\t}\n\t\tPolygonVertexIndex: *3 {\n\t\t\ta: 0,1,-3\n\t\t}\n\t}\n"
+    "\tModel: 200, \"Model::tri\", \"Mesh\" {\n\t\tVersion: 232\n\t}\n}\nConnections:  {\n\tC: \"OO\",200,0\n"
+    "\tC: \"OO\",100,200\n}\n")
+
+# ---- settings: a scene's "render" and "obscurance" blocks (and a sparse block)
+put("settings", "defaults.json", "{}")
+put("settings", "full.json", json.dumps({
+    "render": {"integrator": "pathtrace", "width": 64, "height": 48, "spp": 4, "sampler": "sobol", "seed": 7,
+               "threads": 2, "max_depth": 3, "max_path_length": 64, "ao_distance": 0.5},
+    "obscurance": {"rays": 8, "dmax": 0.4, "rho": "exp", "color_bleeding": False, "average_reflectivity": [0.5, 0.4, 0.3],
+                   "ambient_intensity": 0.5, "nondiffuse": "ambient", "translucent_occluder": 0.25, "ambient": "lightshot",
+                   "lightshot_paths": 1000, "expand_direct": True, "vpls": 16, "vpl_samples": 4, "target_error": 0.01,
+                   "max_rays": 64, "sparse": {"spacing": 4, "normal_tolerance": 0.1, "distance_tolerance": 0.2,
+                                              "value_tolerance": 0.05, "validation": 10}},
+    "sparse": {"spacing": 16}}, indent=1))
+put("settings", "wrong_types.json", '{"render": {"spp": -3, "seed": 1.5, "width": 1e12}, "obscurance": {"rays": "five", "sparse": true}}')
+put("settings", "misspelt.json", '{"render": {"sampler": "halton", "sampels": 4}, "obscurance": {"dmaxx": 1}}')
+
+# ---- checkpoint (see fuzz_targets.h): 's' a saved checkpoint of fuzzed values (undamaged and
+# unchanged, then changed, flipped, truncated, extended); 'r' raw bytes as a checkpoint file
+put("checkpoint", "saved.bin", b"s" + bytes([10, 3, 1, 9, 0, 0, 0, 0, 0]) + bytes([0b1011]) + bytes(range(200)))
+put("checkpoint", "saved_no_ao.bin", b"s" + bytes([40, 15, 0, 2, 0, 0, 0, 0, 0]) + bytes([0xff, 0x0f]) + bytes(range(256)) * 3)
+put("checkpoint", "other_bake.bin", b"s" + bytes([10, 3, 1, 9, 0b0110, 0, 0, 0, 0]) + bytes([0b1011]) + bytes(range(200)))
+put("checkpoint", "flipped.bin", b"s" + bytes([10, 3, 1, 9, 0, 1, 40, 0, 0x10]) + bytes([0b1011]) + bytes(range(200)))
+put("checkpoint", "truncated.bin", b"s" + bytes([10, 3, 0, 9, 0, 2, 60, 0, 0]) + bytes([0b1111]) + bytes(range(200)))
+put("checkpoint", "appended.bin", b"s" + bytes([5, 5, 0, 9, 0, 3, 0, 0, 7]) + bytes([1]) + bytes(range(100)))
+put("checkpoint", "raw_magic.bin", b"r" + bytes([10, 3, 1, 9, 0, 0, 0, 0, 0]) + b"obscura-bake-1\n\0" + bytes(64))
+put("checkpoint", "raw_garbage.bin", b"r" + bytes([0, 1, 0, 0, 0, 0, 0, 0, 0]) + b"not a checkpoint")

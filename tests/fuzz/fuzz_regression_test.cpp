@@ -64,6 +64,8 @@ TEST(FuzzRegression, SceneJson) { replay("scene_json", fuzz::scene_json); }
 TEST(FuzzRegression, MeshImport) { replay("mesh_import", fuzz::mesh_import); }
 TEST(FuzzRegression, Image) { replay("image", fuzz::image); }
 TEST(FuzzRegression, Texture) { replay("texture", fuzz::texture); }
+TEST(FuzzRegression, Settings) { replay("settings", fuzz::settings); }
+TEST(FuzzRegression, Checkpoint) { replay("checkpoint", fuzz::checkpoint); }
 
 }  // namespace
 }  // namespace obscura
