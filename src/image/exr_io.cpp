@@ -8,6 +8,7 @@
 #include <OpenEXR/ImfStringVectorAttribute.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <set>
 
 #include "core/atomic_file.h"
@@ -90,6 +91,22 @@ Image read_exr_file(const std::string& path) {
   const int64_t height = int64_t(window.max.y) - window.min.y + 1;
   if (width <= 0 || height <= 0 || width * height > max_exr_pixels)
     throw InputError(path, "", "EXR data window is empty or too large");
+  // The header's data window against the bytes that can hold it, before any pixel buffer exists
+  // (a 2 KB file declared 10^6 x 2 pixels of 18 channels, 1.3 GB of buffers): every stored
+  // channel takes at least 2 bytes per pixel (half), which no EXR compression shrinks more than
+  // deflate's 1032-fold, or DWA's 64 (an 8x8 block's DC value) times that.
+  uint64_t bytes_per_pixel = 0;
+  for (auto it = header.channels().begin(); it != header.channels().end(); ++it)
+    bytes_per_pixel += it.channel().type == Imf::HALF ? 2 : 4;
+  const Imf::Compression compression = header.compression();
+  const uint64_t max_ratio =
+      compression == Imf::DWAA_COMPRESSION || compression == Imf::DWAB_COMPRESSION ? 1032 * 64 : 1032;
+  std::error_code ec;
+  const uint64_t file_bytes = std::filesystem::file_size(path, ec);
+  if (!ec && uint64_t(width) * uint64_t(height) * bytes_per_pixel > max_ratio * file_bytes)
+    throw InputError(path, "", "EXR data window of " + std::to_string(width) + " x " + std::to_string(height) +
+                                   " pixels (" + std::to_string(bytes_per_pixel) +
+                                   " bytes each) cannot be stored in a file of " + std::to_string(file_bytes) + " bytes");
 
   const Imf::ChannelList& channels = header.channels();
   const auto has = [&](const std::string& name) { return channels.findChannel(name) != nullptr; };

@@ -128,7 +128,14 @@ Texture decode_texture(const std::vector<uint8_t>& bytes, const std::string& nam
   // texels than the file could hold even at the best compression ratios seen in practice.
   if (!stbi_info_from_memory(data, size, &width, &height, &channels)) throw fail();
   constexpr uint64_t kMaxTexels = uint64_t{1} << 26;  // 8192 x 8192
-  constexpr uint64_t kMaxTexelsPerByte = 16384;  // deflate tops out near 1032:1, x 8 for 1-bit PNG
+  // Texels per file byte at the format's best compression: PNG's deflate tops out near 1032:1,
+  // x 8 for 1-bit PNG; GIF's LZW codes stand for at most 4096 pixels in 12 bits. The others (JPEG,
+  // BMP and TGA run lengths, Radiance HDR, PSD, PNM) stay below 1024: a progressive JPEG's
+  // DC-only scan, the densest, takes at least a bit per 8x8 block (512 per byte). An
+  // uncompressed BMP declaring 16515070 x 2 texels in 2 KB would otherwise be zero-filled.
+  const bool png = bytes.size() >= 4 && bytes[0] == 0x89 && bytes[1] == 'P' && bytes[2] == 'N' && bytes[3] == 'G';
+  const bool gif = bytes.size() >= 4 && bytes[0] == 'G' && bytes[1] == 'I' && bytes[2] == 'F' && bytes[3] == '8';
+  const uint64_t kMaxTexelsPerByte = png ? 16384 : gif ? 4096 : 1024;
   const uint64_t texels = uint64_t(width) * uint64_t(height);
   if (texels > kMaxTexels)
     throw InputError(name, "", "texture is " + std::to_string(width) + "x" + std::to_string(height) +

@@ -1,0 +1,49 @@
+// What the fuzzers found, one test per finding, each asserting the answer the fixed reader gives
+// (the replay in fuzz_regression_test.cpp only asserts that nothing crashes).
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "core/error.h"
+#include "image/image_io.h"
+#include "image/texture.h"
+
+namespace obscura {
+namespace {
+
+std::string regression(const std::string& reader, const std::string& name) {
+  return std::string(OBSCURA_FUZZ_DIR) + "/regressions/" + reader + "/" + name;
+}
+
+// The message of the InputError `read` throws, or "" if it throws none.
+template <typename Read>
+std::string refusal(Read read) {
+  try {
+    read();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// image: an EXR header whose data window (1048579 x 2 pixels of 21 channels) needs 1.3 GB of
+// buffers, in 1819 bytes; OpenEXR allocated them and read for 2 s (10 s under ASan) before
+// finding the data missing.
+TEST(FuzzFindings, ExrDataWindowLargerThanTheFileCanHold) {
+  const std::string path = regression("image", "timeout-exr-window-1048579x2-18-channels-in-1819-bytes.exr");
+  const std::string message = refusal([&] { read_image(path); });
+  EXPECT_NE(message.find("EXR data window of 1048579 x 2 pixels"), std::string::npos) << message;
+  EXPECT_NE(message.find("cannot be stored in a file of 1819 bytes"), std::string::npos) << message;
+}
+
+// texture: an uncompressed 24-bit BMP declaring 16515070 x 2 texels in 2036 bytes, within the
+// 16384-texels-per-byte allowance meant for PNG; stb_image zero-filled 100 MB, then 400 MB of
+// texels were converted (1 s, 13 s under ASan).
+TEST(FuzzFindings, BmpDeclaringMoreTexelsThanItsBytesCanHold) {
+  const std::string message = refusal([] { load_texture(regression("texture", "timeout-bmp-16515070x2-in-2036-bytes.bmp")); });
+  EXPECT_NE(message.find("texture header declares 16515070x2 texels, more than a 2036-byte file can hold"),
+            std::string::npos) << message;
+}
+
+}  // namespace
+}  // namespace obscura
