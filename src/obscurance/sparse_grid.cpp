@@ -11,18 +11,23 @@
 
 #include "core/error.h"
 #include "core/json_keys.h"
+#include "core/json_values.h"
 #include "sampling/hash.h"
 
 namespace obscura {
 
 void read_settings(const nlohmann::json& j, const std::string& path, const std::string& file, SparseSettings& s) {
   check_known_keys(j, path, {"spacing", "normal_tolerance", "distance_tolerance", "value_tolerance", "validation"}, file);
+  const auto count = [&](const char* key) {
+    if (const std::optional<uint32_t> v = json_unsigned<uint32_t>(j.at(key))) return *v;
+    throw InputError(file, "key " + path + "/" + key, "must be a whole number from 0 to 4294967295");
+  };
+  if (j.contains("spacing")) s.spacing = count("spacing");
+  if (j.contains("validation")) s.validation = count("validation");
   try {
-    if (j.contains("spacing")) s.spacing = j.at("spacing").get<uint32_t>();
     if (j.contains("normal_tolerance")) s.normal_tolerance = j.at("normal_tolerance").get<float>();
     if (j.contains("distance_tolerance")) s.distance_tolerance = j.at("distance_tolerance").get<float>();
     if (j.contains("value_tolerance")) s.value_tolerance = j.at("value_tolerance").get<float>();
-    if (j.contains("validation")) s.validation = j.at("validation").get<uint32_t>();
   } catch (const nlohmann::json::exception&) {
     throw InputError(file, "key " + path, "wrong type in the sparse settings");
   }

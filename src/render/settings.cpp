@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <type_traits>
 
 #include "core/error.h"
 #include "core/json_keys.h"
@@ -17,10 +19,16 @@ namespace {
 
 template <typename T>
 T get(const nlohmann::json& j, const std::string& key, const std::string& path, const std::string& file) {
-  try {
-    return j.at(key).get<T>();
-  } catch (const nlohmann::json::exception&) {
-    throw InputError(file, "key " + path + "/" + key, "wrong type");
+  if constexpr (std::is_unsigned_v<T> && !std::is_same_v<T, bool>) {
+    if (const std::optional<T> v = json_unsigned<T>(j.at(key))) return *v;
+    throw InputError(file, "key " + path + "/" + key,
+                     "must be a whole number from 0 to " + std::to_string(std::numeric_limits<T>::max()));
+  } else {
+    try {
+      return j.at(key).get<T>();
+    } catch (const nlohmann::json::exception&) {
+      throw InputError(file, "key " + path + "/" + key, "wrong type");
+    }
   }
 }
 

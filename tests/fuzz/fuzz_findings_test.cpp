@@ -7,6 +7,7 @@
 #include "core/error.h"
 #include "image/image_io.h"
 #include "image/texture.h"
+#include "render/settings.h"
 
 namespace obscura {
 namespace {
@@ -43,6 +44,32 @@ TEST(FuzzFindings, BmpDeclaringMoreTexelsThanItsBytesCanHold) {
   const std::string message = refusal([] { load_texture(regression("texture", "timeout-bmp-16515070x2-in-2036-bytes.bmp")); });
   EXPECT_NE(message.find("texture header declares 16515070x2 texels, more than a 2036-byte file can hold"),
             std::string::npos) << message;
+}
+
+// settings: {"width": 1e12} in a scene's render block cast 1e12 to uint32_t (undefined; in
+// practice 3567587328 pixels), -3 wrapped to 4294967293 and 2.5 truncated to 2. Counts are now
+// whole numbers in range or an error naming the key.
+TEST(FuzzFindings, SettingsCountsOutOfRangeAreRefusedNamingTheKey) {
+  const std::pair<const char*, const char*> cases[] = {
+      {R"({"width": 1e12})", "key /render/width: must be a whole number from 0 to 4294967295"},
+      {R"({"spp": -3})", "key /render/spp: must be a whole number"},
+      {R"({"max_depth": 2.5})", "key /render/max_depth: must be a whole number"},
+      {R"({"seed": 1e20})", "key /render/seed: must be a whole number from 0 to 18446744073709551615"},
+      {R"({"threads": "4"})", "key /render/threads: must be a whole number"},
+  };
+  for (const auto& [text, expected] : cases) {
+    RenderSettings s;
+    const std::string message = refusal([&] { read_settings(nlohmann::json::parse(text), "/render", "scene.json", s); });
+    EXPECT_NE(message.find(std::string("scene.json: ") + expected), std::string::npos) << text << ": " << message;
+  }
+  ObscuranceSettings o;
+  EXPECT_NE(refusal([&] { read_settings(nlohmann::json::parse(R"({"sparse": {"spacing": -1e20}})"), "/obscurance", "s.json", o); })
+                .find("key /obscurance/sparse/spacing: must be a whole number"),
+            std::string::npos);
+  RenderSettings whole;
+  read_settings(nlohmann::json::parse(R"({"spp": 16.0, "seed": 18446744073709551615})"), "/render", "s.json", whole);
+  EXPECT_EQ(whole.spp, 16u);
+  EXPECT_EQ(whole.seed, 18446744073709551615ull);
 }
 
 }  // namespace
