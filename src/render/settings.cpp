@@ -34,12 +34,18 @@ T get(const nlohmann::json& j, const std::string& key, const std::string& path, 
 
 Rgb get_rgb(const nlohmann::json& j, const std::string& key, const std::string& path, const std::string& file) {
   const nlohmann::json& v = j.at(key);
-  if (v.is_number()) return Rgb(v.get<float>());
-  if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number())
+  const bool scalar = v.is_number();
+  if (!scalar && (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number()))
     throw InputError(file, "key " + path + "/" + key, "expected a number or [r, g, b]");
-  const Rgb c(v[0].get<float>(), v[1].get<float>(), v[2].get<float>());
-  if (!c.is_finite() || c.r < 0 || c.g < 0 || c.b < 0)
-    throw InputError(file, "key " + path + "/" + key, "colour components must be finite and >= 0");
+  // One check for both spellings, in double, before narrowing: a number beyond float's range
+  // would become an infinity (the settings fuzzer's 7.7e46 Rave was accepted as a scalar).
+  Rgb c;
+  for (int i = 0; i < 3; ++i) {
+    const double d = (scalar ? v : v[i]).get<double>();
+    if (!(d >= 0 && d <= std::numeric_limits<float>::max()))
+      throw InputError(file, "key " + path + "/" + key, "colour components must be finite and >= 0");
+    c[i] = static_cast<float>(d);
+  }
   return c;
 }
 

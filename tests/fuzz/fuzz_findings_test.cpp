@@ -72,5 +72,22 @@ TEST(FuzzFindings, SettingsCountsOutOfRangeAreRefusedNamingTheKey) {
   EXPECT_EQ(whole.seed, 18446744073709551615ull);
 }
 
+// settings: a colour given as one number skipped the range check that [r, g, b] had, so
+// "average_reflectivity": 7.7e46 read as an infinite Rave and -1 as a negative IA, which
+// to_json then wrote as arrays that no longer read back.
+TEST(FuzzFindings, SettingsColoursBeyondFloatOrNegativeAreRefusedAsNumbersToo) {
+  for (const char* text : {R"({"average_reflectivity": 7.7e46})", R"({"ambient_intensity": -1})",
+                           R"({"open_ambient": [1, 2, 1e39]})", R"({"ambient_intensity": [0.5, -0.1, 0.5]})"}) {
+    ObscuranceSettings o;
+    const std::string message = refusal([&] { read_settings(nlohmann::json::parse(text), "/obscurance", "s.json", o); });
+    EXPECT_NE(message.find("colour components must be finite and >= 0"), std::string::npos) << text << ": " << message;
+  }
+  ObscuranceSettings o;
+  read_settings(nlohmann::json::parse(R"({"ambient_intensity": 0.25, "average_reflectivity": [0.1, 0.2, 0.3]})"),
+                "/obscurance", "s.json", o);
+  EXPECT_EQ(*o.ambient_intensity, Rgb(0.25f));
+  EXPECT_EQ(*o.average_reflectivity, Rgb(0.1f, 0.2f, 0.3f));
+}
+
 }  // namespace
 }  // namespace obscura

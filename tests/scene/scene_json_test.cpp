@@ -485,8 +485,10 @@ TEST(SceneLoader, DispatchesByName) {
   EXPECT_NEAR(length(mesh.directional_lights[0].direction), 1.0f, 1e-6f);
   EXPECT_LT(mesh.directional_lights[0].direction.y, 0);
   EXPECT_FLOAT_EQ(mesh.directional_lights[0].irradiance.g, 2.0f);
-  // Without emitters of its own a bare model gets a fixed ambient intensity (see scene_loader.cpp).
-  EXPECT_EQ(mesh.settings["obscurance"]["ambient_intensity"], 0.5);
+  // Without emitters of its own a bare model gets a fixed ambient light at open points (see
+  // scene_loader.cpp), not an IA override: IA then follows the colour-bleeding mode.
+  EXPECT_EQ(mesh.settings["obscurance"]["open_ambient"], 0.5);
+  EXPECT_FALSE(mesh.settings["obscurance"].contains("ambient_intensity"));
   ASSERT_TRUE(mesh.camera.has_value());
   // The camera sees the whole bounding sphere: distance * sin(fov / 2) >= radius.
   const Bounds3 b = mesh.bounds();
