@@ -208,7 +208,8 @@ inline void checkpoint(const uint8_t* data, size_t size) {
     return;
   }
   CheckpointBake saved = bake(data + 1);
-  const uint8_t changed = data[5] & 15, damage = data[6] % 4;
+  // Without elements BakeValues cannot tell an AO bake from another (both AO lists are empty).
+  const uint8_t changed = data[5] & (saved.values.size() == 0 ? 11 : 15), damage = data[6] % 4;
   const size_t at = size_t(data[7]) | size_t(data[8]) << 8;
   const uint8_t byte = data[9];
   const uint8_t* rest = data + 10;
@@ -239,6 +240,7 @@ inline void checkpoint(const uint8_t* data, size_t size) {
     if (changed >> field & 1) expectation[field] = uint8_t(expectation[field] + 1);
   CheckpointBake loaded = bake(expectation);
   const auto sentinel = [](BakeValues& values) {
+    if (values.size() == 0) return;  // memset of a null data() is undefined even for 0 bytes
     std::memset(static_cast<void*>(values.obscurance.data()), 0xa5, values.obscurance.size() * sizeof(Rgb));
     std::memset(values.rays.data(), 0xa5, values.rays.size() * sizeof(uint32_t));
   };

@@ -42,6 +42,7 @@ struct Reader {
   size_t offset = 0;
   void read(void* out, size_t size) {
     if (size > bytes.size() - offset) throw InputError(path, "", "checkpoint is truncated");
+    if (size == 0) return;  // `out` may be an empty vector's null data(): memcpy(nullptr, p, 0) is undefined
     std::memcpy(out, bytes.data() + offset, size);
     offset += size;
   }

@@ -2,8 +2,11 @@
 // (the replay in fuzz_regression_test.cpp only asserts that nothing crashes).
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <string>
+#include <unistd.h>
 
+#include "bake/bake_checkpoint.h"
 #include "core/error.h"
 #include "image/image_io.h"
 #include "image/texture.h"
@@ -87,6 +90,26 @@ TEST(FuzzFindings, SettingsColoursBeyondFloatOrNegativeAreRefusedAsNumbersToo) {
                 "/obscurance", "s.json", o);
   EXPECT_EQ(*o.ambient_intensity, Rgb(0.25f));
   EXPECT_EQ(*o.average_reflectivity, Rgb(0.1f, 0.2f, 0.3f));
+}
+
+// checkpoint: a checkpoint of a bake with no elements (no chunks) read its empty chunk list
+// with memcpy into an empty vector's null data(), undefined even for 0 bytes. Only UBSan sees
+// it (scripts/test --sanitize, which also replays the finding in fuzz_regression_test).
+TEST(FuzzFindings, CheckpointWithoutChunksLoads) {
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("obscura_empty_" + std::to_string(::getpid()) + ".ckpt")).string();
+  BakeCheckpoint saved;
+  saved.fingerprint = 7;
+  saved.chunk_size = 4;
+  BakeValues values;
+  values.resize(0, false);
+  save_checkpoint(path, saved, values);
+  BakeCheckpoint loaded = saved;
+  BakeValues into;
+  into.resize(0, false);
+  EXPECT_EQ(refusal([&] { load_checkpoint(path, loaded, into); }), "");
+  EXPECT_TRUE(loaded.done.empty());
+  std::filesystem::remove(path);
 }
 
 }  // namespace
