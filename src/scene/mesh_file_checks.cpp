@@ -419,7 +419,69 @@ void check_fbx_ascii(std::string_view s, const std::string& file) {
   }
 }
 
+// ---- OBJ: its material libraries
+
+// Lines of `s` (without their "\n" or "\r\n"), with 1-based numbers.
+template <typename Visit>
+void for_each_line(std::string_view s, Visit visit) {
+  size_t line = 0;
+  for (size_t pos = 0; pos < s.size();) {
+    const size_t end = std::min(s.find('\n', pos), s.size());
+    std::string_view text = s.substr(pos, end - pos);
+    if (!text.empty() && text.back() == '\r') text.remove_suffix(1);
+    visit(++line, text);
+    pos = end + 1;
+  }
+}
+
+std::string_view trimmed(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+  return s;
+}
+
+// The first word of a line and the rest after it.
+std::pair<std::string_view, std::string_view> keyword(std::string_view line) {
+  line = trimmed(line);
+  const size_t end = std::min(line.find_first_of(" \t"), line.size());
+  return {line.substr(0, end), trimmed(line.substr(end))};
+}
+
+// Assimp 5.2's MTL reader applies a texture statement (map_Kd x) to the current material, and
+// before the first `newmtl` there is none: it dereferences null (found by the mesh_import
+// fuzzer). No real library has statements before its first material, so they are refused.
+void check_mtl(std::string_view s, const std::string& file) {
+  bool in_material = false;
+  for_each_line(s, [&](size_t line, std::string_view text) {
+    const auto [word, rest] = keyword(text);
+    if (word.empty() || word[0] == '#' || in_material) return;
+    if (word == "newmtl") {
+      in_material = true;
+      return;
+    }
+    throw InputError(file, "line " + std::to_string(line),
+                     "'" + std::string(word.substr(0, 20)) + "' before the first 'newmtl' (no material to apply it to)");
+  });
+}
+
 }  // namespace
+
+void check_obj(std::string_view bytes, const std::string& dir) {
+  for_each_line(bytes, [&](size_t, std::string_view text) {
+    if (keyword(text).first != "mtllib") return;
+    // Assimp takes the rest of the line, up to a NUL or form feed, as one name, trailing blanks
+    // included; the name without them is checked too.
+    std::string_view rest = text.substr(text.find("mtllib") + 6);
+    while (!rest.empty() && (rest.front() == ' ' || rest.front() == '\t')) rest.remove_prefix(1);
+    rest = rest.substr(0, std::min(rest.find_first_of(std::string_view("\0\f", 2)), rest.size()));
+    for (const std::string_view name : {rest, trimmed(rest)}) {
+      if (name.empty()) continue;
+      const fs::path mtl = fs::path(dir) / std::string(name);
+      std::error_code ec;
+      if (fs::is_regular_file(mtl, ec)) check_mtl(read_file(mtl.string()), mtl.string());
+    }
+  });
+}
 
 bool is_mesh_extension(const std::string& extension) {
   for (const char* e : {".obj", ".ply", ".gltf", ".glb", ".fbx"})
@@ -466,7 +528,8 @@ void check_fbx(std::string_view bytes, const std::string& file) {
 void check_mesh_file(const std::string& path, const std::string& extension) {
   if (!is_mesh_extension(extension))
     throw InputError(path, "", "not a mesh format obscura reads (" + mesh_extension_list() + ", or a .json scene)");
-  if (extension == ".gltf") check_gltf(read_file(path), fs::path(path).parent_path().string(), path);
+  if (extension == ".obj") check_obj(read_file(path), fs::path(path).parent_path().string());
+  else if (extension == ".gltf") check_gltf(read_file(path), fs::path(path).parent_path().string(), path);
   else if (extension == ".glb") check_glb(read_file(path), path);
   else if (extension == ".fbx") check_fbx(read_file(path), path);
 }

@@ -1,9 +1,10 @@
 // What a mesh file must pass before assimp reads it. Assimp trusts a file's declared sizes and
 // parses nested structures recursively (a glTF or FBX file nested 10^5 deep overflows its stack),
 // so each format obscura hands to assimp is checked here first, in time and memory linear in the
-// file: glTF 2.0 (.gltf, .glb: chunk, buffer, buffer view and accessor sizes, JSON nesting) and
-// FBX (binary node records and array sizes, ascii nesting and array counts). OBJ declares no
-// sizes. PLY never reaches assimp (scene/ply_reader.h).
+// file: glTF 2.0 (.gltf, .glb: chunk, buffer, buffer view and accessor sizes, JSON nesting), FBX
+// (binary node records and array sizes, ascii nesting and array counts) and OBJ (which declares no
+// sizes: its MTL libraries must not have statements before their first material, which crash
+// assimp). PLY never reaches assimp (scene/ply_reader.h).
 #pragma once
 
 #include <string>
@@ -24,5 +25,7 @@ void check_mesh_file(const std::string& path, const std::string& extension);
 void check_gltf(std::string_view json, const std::string& dir, const std::string& file);
 void check_glb(std::string_view bytes, const std::string& file);
 void check_fbx(std::string_view bytes, const std::string& file);
+// An OBJ file's `mtllib` libraries (found relative to `dir`; missing ones are assimp's warning).
+void check_obj(std::string_view bytes, const std::string& dir);
 
 }  // namespace obscura

@@ -92,12 +92,14 @@ class MeshFileLimitsTest : public ::testing::Test {
     return p.string();
   }
 
-  // The file must be refused quickly, with `expected` in a message that starts with its name.
-  void expect_refused(const std::string& path, const std::string& expected) {
+  // The file must be refused quickly, with `expected` in a message that starts with the name of
+  // the file at fault (`named`, by default the file itself).
+  void expect_refused(const std::string& path, const std::string& expected, std::string named = "") {
+    if (named.empty()) named = path;
     const ChildImport r = import_in_child(path);
     EXPECT_EQ(r.signal, 0) << "the import died of signal " << r.signal << " (" << strsignal(r.signal) << ")";
     EXPECT_EQ(r.exit_code, 1) << r.message;
-    EXPECT_EQ(r.message.rfind(path, 0), 0u) << r.message;
+    EXPECT_EQ(r.message.rfind(named, 0), 0u) << r.message;
     EXPECT_NE(r.message.find(expected), std::string::npos) << "expected '" << expected << "' in: " << r.message;
     EXPECT_LT(r.cpu_seconds, 1.0) << r.message;
   }
@@ -281,6 +283,15 @@ TEST_F(MeshFileLimitsTest, BinaryFbxArrayDeclaringMoreValuesThanItsCompressedByt
   fbx += std::string(13, '\0');
   expect_refused(write("liar.fbx", fbx),
                  "array declares 536870912 values (4294967296 bytes), more than its 12 compressed bytes can hold");
+}
+
+// ---- OBJ: its MTL libraries, read by assimp too
+
+TEST_F(MeshFileLimitsTest, ObjWhoseMtlHasATextureBeforeAnyMaterial) {
+  // Found by the mesh_import fuzzer: assimp applies the map to a material that does not exist.
+  const std::string mtl = write("lib.mtl", "# made by hand\nmap_Kd wood.png\nnewmtl wood\nKd 1 1 1\n");
+  expect_refused(write("model.obj", "mtllib lib.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl wood\nf 1 2 3\n"),
+                 "line 2: 'map_Kd' before the first 'newmtl'", mtl);
 }
 
 // ---- formats obscura does not check are not handed to assimp at all
