@@ -19,32 +19,33 @@ namespace {
 
 template <typename T>
 T get(const nlohmann::json& j, const std::string& key, const std::string& path, const std::string& file) {
-  const nlohmann::json& v = j.at(key);
-  // nlohmann converts -1 to 4294967295 and 2.5 to 2 without a word: counts must be whole numbers
-  // that fit.
-  if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
-    const bool fits = std::is_unsigned_v<T> ? v.is_number_unsigned() && v.get<uint64_t>() <= std::numeric_limits<T>::max()
-                                            : v.is_number_integer();
-    if (!fits)
-      throw InputError(file, "key " + path + "/" + key,
-                       "expected a whole number" + std::string(std::is_unsigned_v<T> ? " >= 0" : "") + " up to " +
-                           std::to_string(std::numeric_limits<T>::max()) + ", got " + v.dump());
-  }
-  try {
-    return v.get<T>();
-  } catch (const nlohmann::json::exception&) {
-    throw InputError(file, "key " + path + "/" + key, "wrong type");
+  if constexpr (std::is_unsigned_v<T> && !std::is_same_v<T, bool>) {
+    if (const std::optional<T> v = json_unsigned<T>(j.at(key))) return *v;
+    throw InputError(file, "key " + path + "/" + key,
+                     "must be a whole number from 0 to " + std::to_string(std::numeric_limits<T>::max()));
+  } else {
+    try {
+      return j.at(key).get<T>();
+    } catch (const nlohmann::json::exception&) {
+      throw InputError(file, "key " + path + "/" + key, "wrong type");
+    }
   }
 }
 
 Rgb get_rgb(const nlohmann::json& j, const std::string& key, const std::string& path, const std::string& file) {
   const nlohmann::json& v = j.at(key);
-  if (v.is_number()) return Rgb(v.get<float>());
-  if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number())
+  const bool scalar = v.is_number();
+  if (!scalar && (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number()))
     throw InputError(file, "key " + path + "/" + key, "expected a number or [r, g, b]");
-  const Rgb c(v[0].get<float>(), v[1].get<float>(), v[2].get<float>());
-  if (!c.is_finite() || c.r < 0 || c.g < 0 || c.b < 0)
-    throw InputError(file, "key " + path + "/" + key, "colour components must be finite and >= 0");
+  // One check for both spellings, in double, before narrowing: a number beyond float's range
+  // would become an infinity (the settings fuzzer's 7.7e46 Rave was accepted as a scalar).
+  Rgb c;
+  for (int i = 0; i < 3; ++i) {
+    const double d = (scalar ? v : v[i]).get<double>();
+    if (!(d >= 0 && d <= std::numeric_limits<float>::max()))
+      throw InputError(file, "key " + path + "/" + key, "colour components must be finite and >= 0");
+    c[i] = static_cast<float>(d);
+  }
   return c;
 }
 
@@ -58,7 +59,7 @@ std::string join(const std::vector<std::string>& names) {
 
 void read_settings(const nlohmann::json& j, const std::string& path, const std::string& file, ObscuranceSettings& s) {
   check_known_keys(j, path,
-                   {"rays", "dmax", "rho", "color_bleeding", "average_reflectivity", "ambient_intensity", "nondiffuse",
+                   {"rays", "dmax", "rho", "color_bleeding", "average_reflectivity", "ambient_intensity", "open_ambient", "nondiffuse",
                     "translucent_occluder", "ambient", "lightshot_paths", "expand_direct", "vpls", "vpl_samples", "target_error",
                     "max_rays", "sparse"},
                    file);
@@ -68,6 +69,7 @@ void read_settings(const nlohmann::json& j, const std::string& path, const std::
   if (j.contains("color_bleeding")) s.color_bleeding = get<bool>(j, "color_bleeding", path, file);
   if (j.contains("average_reflectivity")) s.average_reflectivity = get_rgb(j, "average_reflectivity", path, file);
   if (j.contains("ambient_intensity")) s.ambient_intensity = get_rgb(j, "ambient_intensity", path, file);
+  if (j.contains("open_ambient")) s.open_ambient = get_rgb(j, "open_ambient", path, file);
   if (j.contains("nondiffuse")) s.nondiffuse = get<std::string>(j, "nondiffuse", path, file);
   if (j.contains("translucent_occluder")) s.translucent_occluder = get<float>(j, "translucent_occluder", path, file);
   if (j.contains("ambient")) s.ambient = get<std::string>(j, "ambient", path, file);
@@ -106,6 +108,7 @@ nlohmann::json to_json(const ObscuranceSettings& s) {
   if (s.dmax) j["dmax"] = *s.dmax;
   if (s.average_reflectivity) j["average_reflectivity"] = to_json_array(*s.average_reflectivity);
   if (s.ambient_intensity) j["ambient_intensity"] = to_json_array(*s.ambient_intensity);
+  if (s.open_ambient) j["open_ambient"] = to_json_array(*s.open_ambient);
   j["nondiffuse"] = s.nondiffuse;
   j["translucent_occluder"] = s.translucent_occluder;
   j["ambient"] = s.ambient;
