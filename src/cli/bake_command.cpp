@@ -138,7 +138,10 @@ int run_bake_command(const BakeOptions& o) {
   job.checkpoint = o.checkpoint;
   job.resume = o.resume;
   job.checkpoint_interval = o.checkpoint_interval;
-  job.fingerprint = bake_fingerprint(loaded.scene, settings, elements.elements.size());
+  job.fingerprint = bake_fingerprint(loaded.scene, settings, elements);
+  std::error_code no_file;
+  if (o.resume && !std::filesystem::exists(o.checkpoint, no_file))  // the first run of a restartable job
+    std::fprintf(stderr, "obscura: no checkpoint %s yet: baking from scratch\n", o.checkpoint.c_str());
 
   Progress progress;
   cancel_on_interrupt(progress);
@@ -316,7 +319,8 @@ Command add_bake_command(CLI::App& app) {
   c->add_option("--preview", o->preview, "Render the baked result from the scene camera to this PNG");
   c->add_option("--stats-json", o->stats_json, "Write the summary (elements, rays, seconds, Rave, IA, settings)");
   c->add_option("--checkpoint", o->checkpoint, "Save finished work to this file while baking (removed when done)");
-  c->add_flag("--resume", o->resume, "Continue from --checkpoint; the result equals an uninterrupted bake");
+  c->add_flag("--resume", o->resume,
+              "Continue from --checkpoint (from scratch when there is none yet); the result equals an uninterrupted bake");
   c->add_option("--checkpoint-interval", o->checkpoint_interval, "Seconds between checkpoint saves (default 30)");
   c->add_option("--threads", o->threads, "Worker threads (default: all cores)");
   c->add_flag("--progress", o->progress, "Draw the progress bar even when stderr is not a terminal");

@@ -22,16 +22,18 @@ size_t edit_distance(const std::string& a, const std::string& b) {
   return row[b.size()];
 }
 
-void check_known_keys(const nlohmann::json& object, const std::string& path, std::initializer_list<const char*> known,
-                      const std::string& file) {
+namespace {
+
+template <typename Keys>
+void check_keys(const nlohmann::json& object, const std::string& path, const Keys& known, const std::string& file) {
   if (!object.is_object()) throw InputError(file, "key " + (path.empty() ? "/" : path), "expected an object");
   for (const auto& item : object.items()) {
     bool found = false;
-    for (const char* k : known) found = found || item.key() == k;
+    for (const auto& k : known) found = found || item.key() == k;
     if (found) continue;
     std::string list, best;
     size_t best_distance = 3;  // suggest only close matches
-    for (const char* k : known) {
+    for (const auto& k : known) {
       list += std::string(list.empty() ? "" : ", ") + k;
       const size_t d = edit_distance(item.key(), k);
       if (d < best_distance) best_distance = d, best = k;
@@ -40,6 +42,18 @@ void check_known_keys(const nlohmann::json& object, const std::string& path, std
                      "unknown key '" + item.key() + "'" + (best.empty() ? "" : " (did you mean '" + best + "'?)") +
                          "; expected one of: " + list);
   }
+}
+
+}  // namespace
+
+void check_known_keys(const nlohmann::json& object, const std::string& path, std::initializer_list<const char*> known,
+                      const std::string& file) {
+  check_keys(object, path, known, file);
+}
+
+void check_known_keys(const nlohmann::json& object, const std::string& path, const std::vector<std::string>& known,
+                      const std::string& file) {
+  check_keys(object, path, known, file);
 }
 
 }  // namespace obscura

@@ -23,6 +23,10 @@ class Texture {
   float alpha(Vec2 uv) const;
   // Mean texel colour, used where one reflectivity per surface is needed (Rave).
   Rgb average() const { return average_; }
+  // The texels, row 0 at the top, and the alpha channel (empty without one): for exporters and
+  // for fingerprints of a scene's content.
+  const std::vector<Rgb>& texels() const { return texels_; }
+  const std::vector<float>& alpha_values() const { return alpha_; }
 
  private:
   int width_ = 0, height_ = 0;

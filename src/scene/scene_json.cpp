@@ -5,11 +5,13 @@
 #include <fstream>
 #include <initializer_list>
 #include <map>
+#include <span>
 #include <sstream>
 #include <vector>
 
 #include "core/error.h"
 #include "core/json_keys.h"
+#include "core/json_values.h"
 #include "geometry/primitives.h"
 #include "image/texture.h"
 #include "scene/mesh_import.h"
@@ -289,81 +291,93 @@ class SceneReader {
     for (const auto& item : j.items()) material_defs_[item.key()] = read_material(item.value(), child(path, item.key()), item.key());
   }
 
+  // The material table's readers: each reads its key's value into `m`. Checks across keys
+  // (defaults that depend on other keys, keys that need others) follow in read_material.
+  void read_color(const json& v, const std::string& path, Material& m) { m.color = reflectance(v, path); }
+  void read_texture(const json& v, const std::string& path, Material& m) {
+    const std::filesystem::path file = existing_file(v, path, "texture");
+    try {
+      m.color_texture = std::make_shared<const Texture>(load_texture(file.string()));
+    } catch (const InputError& e) {
+      fail(path, e.what());
+    }
+  }
+  float fraction(const json& v, const std::string& path) const { return number_in(v, path, 0, 1, false, false); }
+  void read_diffuse(const json& v, const std::string& path, Material& m) { m.diffuse = fraction(v, path); }
+  void read_specular(const json& v, const std::string& path, Material& m) { m.specular = fraction(v, path); }
+  void read_transparent(const json& v, const std::string& path, Material& m) { m.transparent = fraction(v, path); }
+  void read_translucent(const json& v, const std::string& path, Material& m) { m.translucent = fraction(v, path); }
+  void read_specular_color(const json& v, const std::string& path, Material& m) {
+    m.specular_color = reflectance(v, path);
+  }
+  void read_transmission_color(const json& v, const std::string& path, Material& m) {
+    m.transmission_color = reflectance(v, path);
+  }
+  void read_ior(const json& v, const std::string& path, Material& m) { m.ior = positive(v, path); }
+  void read_emission(const json& v, const std::string& path, Material& m) { m.emission = color(v, path); }
+  void read_two_sided(const json& v, const std::string& path, Material& m) { m.two_sided = boolean(v, path); }
+  void read_absorption(const json& v, const std::string& path, Material& m) { m.absorption = reflectance(v, path); }
+  void read_inner_dmax(const json& v, const std::string& path, Material& m) { m.inner_dmax = positive(v, path); }
+  void read_translucency(const json& v, const std::string& path, Material& m) { m.translucency = fraction(v, path); }
+  void read_alpha(const json& v, const std::string& path, Material& m) {
+    const std::filesystem::path file = existing_file(v, path, "alpha texture");
+    Texture t;
+    try {
+      t = load_texture(file.string());
+    } catch (const InputError& e) {
+      fail(path, e.what());
+    }
+    if (!t.has_alpha()) fail(path, "alpha texture has no alpha channel: " + file.string());
+    m.alpha_texture = std::make_shared<const Texture>(std::move(t));
+  }
+  void read_alpha_mode(const json& v, const std::string& path, Material& m) {
+    const std::string& mode = string(v, path);
+    if (mode == "blend") m.alpha_mode = Material::AlphaMode::kBlend;
+    else if (mode == "mask") m.alpha_mode = Material::AlphaMode::kMask;
+    else fail(path, "unknown alpha_mode '" + mode + "' (choose mask, blend)");
+  }
+  void read_alpha_cutoff(const json& v, const std::string& path, Material& m) { m.alpha_cutoff = fraction(v, path); }
+
+ public:
+  // One row per Material field: its key, how the reader reads it, and its value as data. The
+  // reader takes its key list from here and fingerprints (bake checkpoints) take the values, so
+  // a field the format gains cannot be forgotten by either.
+  struct MaterialField {
+    const char* key;
+    void (SceneReader::*read)(const json& value, const std::string& path, Material& m);  // null: not a scene key
+    json (*value)(const Material& m);
+    const Texture* (*texture)(const Material& m);  // texture fields: the texture, whose texels `value` leaves out
+  };
+  static std::span<const MaterialField> material_fields();
+
+ private:
   Material read_material(const json& j, const std::string& path, const std::string& name) {
-    check_known_keys(j, path,
-                     {"color", "texture", "diffuse", "specular", "transparent", "translucent", "specular_color",
-                      "transmission_color", "ior", "emission", "two_sided", "absorption", "inner_dmax", "translucency",
-                      "alpha", "alpha_mode", "alpha_cutoff"},
-                     file_);
+    std::vector<std::string> keys;
+    for (const MaterialField& f : material_fields())
+      if (f.read) keys.push_back(f.key);
+    check_known_keys(j, path, keys, file_);
     Material m;
     m.name = name;
-    if (const json* v = find(j, "color")) m.color = reflectance(*v, child(path, "color"));
-    if (const json* v = find(j, "texture")) {
-      const std::string key = child(path, "texture");
-      const std::filesystem::path file = existing_file(*v, key, "texture");
-      try {
-        m.color_texture = std::make_shared<const Texture>(load_texture(file.string()));
-      } catch (const InputError& e) {
-        fail(key, e.what());
-      }
-    }
-    const auto fraction = [&](const char* key, float& out) {
-      if (const json* v = find(j, key)) out = number_in(*v, child(path, key), 0, 1, false, false);
-    };
-    fraction("specular", m.specular);
-    fraction("transparent", m.transparent);
-    fraction("translucent", m.translucent);
+    for (const MaterialField& f : material_fields())
+      if (const json* v = find(j, f.key); v && f.read) (this->*f.read)(*v, child(path, f.key), m);
+
     const float others = m.specular + m.transparent + m.translucent;
-    if (find(j, "diffuse")) {
-      fraction("diffuse", m.diffuse);
-    } else {
-      m.diffuse = std::max(0.0f, 1.0f - others);
-    }
+    if (!find(j, "diffuse")) m.diffuse = std::max(0.0f, 1.0f - others);
     if (m.diffuse + others > 1 + 1e-6) {
       std::ostringstream s;
       s << "lobe fractions diffuse + specular + transparent + translucent sum to " << (m.diffuse + others)
         << " (at most 1 allowed)";
       fail(path, s.str());
     }
-    if (const json* v = find(j, "specular_color")) m.specular_color = reflectance(*v, child(path, "specular_color"));
-    if (const json* v = find(j, "transmission_color"))
-      m.transmission_color = reflectance(*v, child(path, "transmission_color"));
-    if (const json* v = find(j, "ior")) m.ior = positive(*v, child(path, "ior"));
-    if (const json* v = find(j, "emission")) m.emission = color(*v, child(path, "emission"));
-    if (const json* v = find(j, "two_sided")) m.two_sided = boolean(*v, child(path, "two_sided"));
-    if (const json* v = find(j, "absorption")) m.absorption = reflectance(*v, child(path, "absorption"));
-    if (const json* v = find(j, "inner_dmax")) m.inner_dmax = positive(*v, child(path, "inner_dmax"));
     if (m.inner_dmax > 0 && m.translucent == 0)
       fail(child(path, "inner_dmax"), "inner obscurances need a translucent fraction > 0");
-    if (const json* v = find(j, "translucency")) {
-      if (m.inner_dmax > 0)
-        fail(child(path, "translucency"), "translucency is the thin-card (leaf) model; a material with inner_dmax uses inner obscurances");
-      m.translucency = number_in(*v, child(path, "translucency"), 0, 1, false, false);
-    }
-    if (const json* v = find(j, "alpha")) {
-      const std::string key = child(path, "alpha");
-      const std::filesystem::path file = existing_file(*v, key, "alpha texture");
-      Texture t;
-      try {
-        t = load_texture(file.string());
-      } catch (const InputError& e) {
-        fail(key, e.what());
-      }
-      if (!t.has_alpha()) fail(key, "alpha texture has no alpha channel: " + file.string());
-      m.alpha_texture = std::make_shared<const Texture>(std::move(t));
-    }
-    if (const json* v = find(j, "alpha_mode")) {
-      const std::string key = child(path, "alpha_mode");
-      if (!m.alpha_texture) fail(key, "alpha_mode needs an 'alpha' texture");
-      const std::string& mode = string(*v, key);
-      if (mode == "blend") m.alpha_mode = Material::AlphaMode::kBlend;
-      else if (mode != "mask") fail(key, "unknown alpha_mode '" + mode + "' (choose mask, blend)");
-    }
-    if (const json* v = find(j, "alpha_cutoff")) {
+    if (m.translucency && m.inner_dmax > 0)
+      fail(child(path, "translucency"), "translucency is the thin-card (leaf) model; a material with inner_dmax uses inner obscurances");
+    if (find(j, "alpha_mode") && !m.alpha_texture) fail(child(path, "alpha_mode"), "alpha_mode needs an 'alpha' texture");
+    if (find(j, "alpha_cutoff")) {
       if (!m.alpha_texture) fail(child(path, "alpha_cutoff"), "alpha_cutoff needs an 'alpha' texture");
       if (m.alpha_mode == Material::AlphaMode::kBlend)
         fail(child(path, "alpha_cutoff"), "alpha_cutoff applies to alpha_mode 'mask', not 'blend'");
-      m.alpha_cutoff = number_in(*v, child(path, "alpha_cutoff"), 0, 1, false, false);
     }
     return m;
   }
@@ -581,7 +595,59 @@ class SceneReader {
   std::optional<uint32_t> default_material_;
 };
 
+json texture_value(const Texture* t) {
+  if (!t) return nullptr;
+  return {{"width", t->width()}, {"height", t->height()}, {"alpha", t->has_alpha()}};
+}
+
+// Rows in reading order; no reader depends on another (read_material checks keys against each
+// other after all are read).
+std::span<const SceneReader::MaterialField> SceneReader::material_fields() {
+  static const MaterialField fields[] = {
+      {"color", &SceneReader::read_color, [](const Material& m) { return to_json_array(m.color); }, nullptr},
+      {"texture", &SceneReader::read_texture, [](const Material& m) { return texture_value(m.color_texture.get()); },
+       [](const Material& m) { return m.color_texture.get(); }},
+      {"diffuse", &SceneReader::read_diffuse, [](const Material& m) { return json(m.diffuse); }, nullptr},
+      {"specular", &SceneReader::read_specular, [](const Material& m) { return json(m.specular); }, nullptr},
+      {"transparent", &SceneReader::read_transparent, [](const Material& m) { return json(m.transparent); }, nullptr},
+      {"translucent", &SceneReader::read_translucent, [](const Material& m) { return json(m.translucent); }, nullptr},
+      {"specular_color", &SceneReader::read_specular_color,
+       [](const Material& m) { return to_json_array(m.specular_color); }, nullptr},
+      {"transmission_color", &SceneReader::read_transmission_color,
+       [](const Material& m) { return to_json_array(m.transmission_color); }, nullptr},
+      {"ior", &SceneReader::read_ior, [](const Material& m) { return json(m.ior); }, nullptr},
+      {"emission", &SceneReader::read_emission, [](const Material& m) { return to_json_array(m.emission); }, nullptr},
+      {"two_sided", &SceneReader::read_two_sided, [](const Material& m) { return json(m.two_sided); }, nullptr},
+      {"absorption", &SceneReader::read_absorption, [](const Material& m) { return to_json_array(m.absorption); },
+       nullptr},
+      {"inner_dmax", &SceneReader::read_inner_dmax, [](const Material& m) { return json(m.inner_dmax); }, nullptr},
+      {"translucency", &SceneReader::read_translucency,
+       [](const Material& m) { return m.translucency ? json(*m.translucency) : json(nullptr); }, nullptr},
+      {"alpha", &SceneReader::read_alpha, [](const Material& m) { return texture_value(m.alpha_texture.get()); },
+       [](const Material& m) { return m.alpha_texture.get(); }},
+      {"alpha_mode", &SceneReader::read_alpha_mode,
+       [](const Material& m) { return json(m.alpha_mode == Material::AlphaMode::kBlend ? "blend" : "mask"); }, nullptr},
+      {"alpha_cutoff", &SceneReader::read_alpha_cutoff, [](const Material& m) { return json(m.alpha_cutoff); }, nullptr},
+      // Set by mesh importers only (glTF's base colour alpha).
+      {"alpha_factor", nullptr, [](const Material& m) { return json(m.alpha_factor); }, nullptr},
+  };
+  return fields;
+}
+
+// A field added to Material must get a row above (the reader and checkpoint fingerprints read
+// the table); this catches the addition on the one ABI obscura is built for.
+#if defined(__GLIBCXX__) && defined(__x86_64__)
+static_assert(sizeof(Material) == 184, "Material changed: give its new field a row in material_fields()");
+#endif
+
 }  // namespace
+
+std::vector<MaterialFieldValue> material_field_values(const Material& m) {
+  std::vector<MaterialFieldValue> out;
+  for (const SceneReader::MaterialField& f : SceneReader::material_fields())
+    out.push_back({f.key, f.value(m), f.texture ? f.texture(m) : nullptr});
+  return out;
+}
 
 Scene parse_scene_json_text(const std::string& text, const std::string& name_for_messages, const std::string& base_dir) {
   Scene scene;

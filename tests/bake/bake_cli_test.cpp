@@ -1,13 +1,19 @@
 // `obscura bake` end to end: every output format appears and reads back, the .glb files pass the
 // Khronos glTF validator, and bad requests fail before any work with a clear message and no file.
 #include <gtest/gtest.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <thread>
 
 #include "image/image_io.h"
 #include "support/command.h"
@@ -126,7 +132,6 @@ TEST_F(BakeCli, BadRequestsFailBeforeBakingAndWriteNothing) {
       {"--rays 0 -o " + path("x.csv"), "--rays"},
       {"--objects nosuch -o " + path("x.csv"), "no object named 'nosuch'"},
       {"--resume -o " + path("x.csv"), "needs --checkpoint"},
-      {"--checkpoint " + path("none.ckpt") + " --resume -o " + path("x.csv"), "nothing to resume"},
       {"--target atlas --resolution 64 --texels-per-unit 10 -o " + path("x.exr"), "not both"},
       {"", "nothing to write"},
   };
@@ -146,6 +151,102 @@ TEST_F(BakeCli, ResumeRefusesAFileThatIsNotACheckpoint) {
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("not an obscura bake checkpoint"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(path("x.csv")));
+}
+
+std::string file_bytes(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// Starts `obscura ARGS...` in the background with stdout and stderr going to `log`.
+pid_t spawn_obscura(const std::vector<std::string>& args, const std::string& log) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(fd, 1);
+    ::dup2(fd, 2);
+    std::vector<char*> argv = {const_cast<char*>(OBSCURA_BINARY)};
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(OBSCURA_BINARY, argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+// A bake of few elements and many rays: 1 thread, seconds long, far longer than its checkpoint
+// interval. Chunks follow the element count, so even ~100 vertices checkpoint element by element.
+std::vector<std::string> slow_bake(const std::string& dir, const std::string& out, int threads) {
+  return {"bake", "builtin:cornell-box", "--rays", "32768", "--ao", "--threads", std::to_string(threads),
+          "-o", dir + "/" + out + ".csv", "-o", dir + "/" + out + ".ply"};
+}
+
+// Interrupts a slow bake once its first checkpoint is on disk (it must appear while the bake is
+// still running: saves go by time, not by waves of chunks), then resumes it on another thread
+// count: the outputs equal an uninterrupted bake's byte for byte.
+void interrupt_and_resume(const std::string& dir, int signal) {
+  const std::string ckpt = dir + "/bake.ckpt";
+  std::vector<std::string> args = slow_bake(dir, "resumed", 1);
+  for (const char* a : {"--checkpoint", ckpt.c_str(), "--checkpoint-interval", "0.1"}) args.push_back(a);
+  const pid_t pid = spawn_obscura(args, dir + "/first.log");
+  ASSERT_GT(pid, 0);
+  const auto start = std::chrono::steady_clock::now();
+  bool running = true;
+  int status = 0;
+  while (!fs::exists(ckpt)) {
+    if (::waitpid(pid, &status, WNOHANG) == pid) {
+      running = false;
+      break;
+    }
+    ASSERT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(120)) << "no checkpoint after 2 minutes";
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_TRUE(running) << "the bake ended without writing a checkpoint\n" << file_bytes(dir + "/first.log");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // a few more saves
+  ::kill(pid, signal);
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  if (signal == SIGKILL) {
+    ASSERT_TRUE(WIFSIGNALED(status));
+  } else {
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 130) << file_bytes(dir + "/first.log");
+  }
+  ASSERT_TRUE(fs::exists(ckpt));
+  EXPECT_FALSE(fs::exists(dir + "/resumed.csv")) << "an interrupted bake writes no output";
+
+  std::string resume;
+  for (const std::string& a : slow_bake(dir, "resumed", 2)) resume += a + " ";
+  const auto r = run_obscura(resume + "--checkpoint " + ckpt + " --resume");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("elements came from the checkpoint"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(ckpt)) << "the checkpoint is removed once the outputs are written";
+
+  std::string whole;
+  for (const std::string& a : slow_bake(dir, "whole", 2)) whole += a + " ";
+  const auto w = run_obscura(whole);
+  ASSERT_EQ(w.exit_code, 0) << w.output;
+  for (const char* ext : {".csv", ".ply"}) {
+    const std::string a = file_bytes(dir + "/resumed" + ext), b = file_bytes(dir + "/whole" + ext);
+    ASSERT_GT(a.size(), 1000u);
+    EXPECT_TRUE(a == b) << ext << " of the resumed bake differs from the uninterrupted one";
+  }
+}
+
+TEST_F(BakeCli, InterruptedByCtrlCResumesBitIdentical) { interrupt_and_resume(dir_.string(), SIGINT); }
+TEST_F(BakeCli, KilledResumesBitIdentical) { interrupt_and_resume(dir_.string(), SIGKILL); }
+
+// The same command line serves the first run and every restart: --resume without a checkpoint
+// yet bakes from the start, and says so.
+TEST_F(BakeCli, ResumeWithoutACheckpointStartsFromScratch) {
+  const std::string args = "bake builtin:cornell-box --rays 16 -o ";
+  const auto r = run_obscura(args + path("a.csv") + " --checkpoint " + path("none.ckpt") + " --resume");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("no checkpoint"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("from scratch"), std::string::npos) << r.output;
+  const auto plain = run_obscura(args + path("b.csv"));
+  ASSERT_EQ(plain.exit_code, 0) << plain.output;
+  EXPECT_EQ(file_bytes(path("a.csv")), file_bytes(path("b.csv")));
+  EXPECT_FALSE(fs::exists(path("none.ckpt")));
 }
 
 }  // namespace

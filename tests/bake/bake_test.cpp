@@ -8,6 +8,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <thread>
 
@@ -214,7 +215,7 @@ TEST(Bake, ResumeAfterInterruptionEqualsUninterrupted) {
   job.checkpoint = path;
   job.checkpoint_interval = 0;
   job.chunk_size = 64;
-  job.fingerprint = 1234;
+  job.fingerprint.parts = {{"test", 1234}};
   Progress progress;
   std::thread interrupter([&] {
     while (progress.done < whole.values.size() / 3) std::this_thread::sleep_for(std::chrono::microseconds(200));
@@ -237,10 +238,55 @@ TEST(Bake, ResumeAfterInterruptionEqualsUninterrupted) {
   }
 
   // A checkpoint of other settings is refused, not silently mixed in.
-  job.fingerprint = 999;
+  job.fingerprint.parts = {{"test", 999}};
   EXPECT_THROW(bake(scene, settings, obscurance, render, job), InputError);
+  // No checkpoint yet: the same options start from scratch (the first run of a restartable job).
   std::filesystem::remove(path);
-  EXPECT_THROW(bake(scene, settings, obscurance, render, job), InputError);  // no checkpoint at all
+  const Baked fresh = bake(scene, settings, obscurance, render, job);
+  EXPECT_FALSE(fresh.stats.resumed);
+  EXPECT_EQ(fresh.stats.resumed_elements, 0u);
+  std::filesystem::remove(path);
+}
+
+// Saves go by time, not by waves of chunks: a bake of 64 slow vertices (fewer than one wave of
+// the old 64 x 256 elements) checkpoints while it runs, and what it saved is what it baked.
+TEST(Bake, SmallSlowBakeCheckpointsByTime) {
+  const Scene scene = *make_builtin_scene("cornell-box");
+  BakeSettings settings;
+  settings.rays = 16384;
+  ObscuranceSettings obscurance;
+  RenderSettings render;
+  render.threads = 1;
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("obscura_timed_" + std::to_string(::getpid()) + ".ckpt")).string();
+  std::filesystem::remove(path);
+  BakeJobOptions job;
+  job.checkpoint = path;
+  job.checkpoint_interval = 0.05;
+  job.fingerprint.parts = {{"test", 1}};
+  const Baked b = bake(scene, settings, obscurance, render, job);
+  ASSERT_LT(b.values.size(), 1000u);
+  std::printf("%zu elements in %.2f s: %u checkpoints\n", b.values.size(), b.stats.seconds, b.stats.checkpoints_saved);
+  ASSERT_GT(b.stats.seconds, 4 * job.checkpoint_interval) << "the bake must outlast several intervals";
+  EXPECT_GE(b.stats.checkpoints_saved, 2u);
+  ASSERT_TRUE(std::filesystem::exists(path));
+
+  BakeCheckpoint saved;
+  saved.fingerprint = job.fingerprint.digest();
+  saved.chunk_size = chunk_size_for(b.values.size());
+  saved.done.assign((b.values.size() + saved.chunk_size - 1) / saved.chunk_size, 0);
+  BakeValues values;
+  values.resize(b.values.size(), false);
+  load_checkpoint(path, saved, values);
+  size_t done = 0;
+  for (size_t c = 0; c < saved.done.size(); ++c) {
+    if (!saved.done[c]) continue;
+    ++done;
+    for (size_t i = c * saved.chunk_size; i < std::min(values.size(), (c + 1) * saved.chunk_size); ++i)
+      ASSERT_EQ(values.obscurance[i], b.values.obscurance[i]) << "element " << i;
+  }
+  EXPECT_GT(done, 0u);
+  std::filesystem::remove(path);
 }
 
 TEST(PatchBake, PatchesTileTheirTrianglesAndBudgetFollowsArea) {
