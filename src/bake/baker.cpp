@@ -105,24 +105,40 @@ void Baker::estimate_points(const uint32_t* indices, size_t count, ObscuranceEst
 
 bool Baker::starts_inside(size_t index, uint32_t* rays) const {
   const BakeElement& e = elements_.elements[index];
-  // Inside a closed object every direction meets a back face; from open space most meet front
-  // faces or nothing. Unlimited distance: the enclosing object may be larger than dmax.
+  // Inside geometry (under a box standing on the floor, in a wall) every direction meets the back
+  // of a surface. One ray that escapes or meets a front face shows open space: the texel is
+  // outside, and most are decided by their first ray. A majority vote over back faces marked a
+  // fifth to two thirds of leaf-card texels invalid: from a card, other cards, a wall quad facing
+  // away or a lamp are often seen from behind, without enclosing anything. Cut-out and blended
+  // cards are no solid's boundary, so the probe goes through their back faces. Unlimited
+  // distance: the enclosing object may be larger than dmax.
   const uint32_t n = bake_.invalid_probe_rays;
   if (n == 0) return false;
+  constexpr int kMaxCards = 16;  // cards behind each other before a ray counts as open
   const Frame frame(e.normal);
   const Vec3 origin = offset_origin(e.origin, e.geometric_normal);
-  // A majority vote: stop as soon as the remaining rays cannot change it (the same answer as all
-  // n; an open texel is decided after n / 2 rays).
-  uint32_t back = 0;
-  for (uint32_t j = 0; j < n && 2 * back <= n && 2 * (back + (n - j)) > n; ++j) {
+  uint32_t traced = 0;
+  for (uint32_t j = 0; j < n; ++j) {
     const Vec3 dir = frame.to_world(cosine_hemisphere(sampler_->get_2d(index, j, Dim::BsdfDirection)));
     if (!(dot(dir, e.geometric_normal) > 0)) continue;
-    const Ray ray{origin, dir};
-    Hit hit;
-    ++*rays;
-    if (scene_.intersect(ray, &hit) && !scene_.surface(ray, hit).front_face) ++back;
+    ++traced;
+    Ray ray{origin, dir};
+    bool back = false;
+    for (int layer = 0; layer < kMaxCards; ++layer) {
+      Hit hit;
+      ++*rays;
+      if (!scene_.intersect(ray, &hit)) break;
+      const SurfacePoint sp = scene_.surface(ray, hit);
+      if (sp.front_face) break;
+      if (!scene_.material(sp.material).is_alpha_cut()) {
+        back = true;
+        break;
+      }
+      ray = spawn_ray(sp.position, sp.geometric_normal, dir);
+    }
+    if (!back) return false;
   }
-  return 2 * back > n;
+  return traced > 0;
 }
 
 uint64_t Baker::bake_range(size_t first, size_t last, BakeValues& values, const std::atomic<bool>* cancel,

@@ -52,8 +52,9 @@ class Baker {
   // Vertex and texel targets: W at elements `indices[0 .. count)` from their one point each (the
   // values bake_range gives them), their rays traced as one stream.
   void estimate_points(const uint32_t* indices, size_t count, ObscuranceEstimate* out) const;
-  // Atlas target: whether texel `index` starts inside geometry (bake_range's validity probe);
-  // adds the probe's rays to `*rays`.
+  // Atlas target: whether texel `index` starts inside geometry (bake_range's validity probe):
+  // every probe ray meets the back of an opaque surface (cut-out cards are seen through). Adds
+  // the probe's rays to `*rays`.
   bool starts_inside(size_t index, uint32_t* rays) const;
 
  private:

@@ -3,7 +3,9 @@
 // every chart seam across smooth surface agree as well as neighbouring texels inside a chart do.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 
 #include "accel/embree_device.h"
@@ -14,6 +16,7 @@
 #include "bake/bake_preview.h"
 #include "bake/baker.h"
 #include "geometry/primitives.h"
+#include "scene/builtin_scenes.h"
 #include "support/analytic_scenes.h"
 #include "support/closed_forms.h"
 
@@ -25,7 +28,7 @@ struct Baked {
   BakeValues values;
 };
 
-Baked bake(const Scene& scene, const BakeSettings& settings, const ObscuranceSettings& obscurance) {
+Baked bake(const Scene& scene, const BakeSettings& settings, const ObscuranceSettings& obscurance = {}) {
   EmbreeDevice device;
   const RayScene rs(device, scene);
   Warnings warnings;
@@ -141,6 +144,72 @@ TEST(AtlasBake, BoxAndSphereTexelsValidAndSeamsNoRougherThanCharts) {
   EXPECT_LT(worst, 8.0 * inside_rms + 1e-4);
   // The comparison means something only if the charts' noise is small against the signal.
   EXPECT_LT(inside_rms, 0.05);
+}
+
+// The inside-geometry probe exists for texels like these: a box standing on the floor hides the
+// floor's texels under it, whose rays all meet the box's inside. Those are invalid; the floor
+// around the box (one texel clear of its footprint, where a texel's square cannot reach under
+// it) is valid.
+TEST(AtlasBake, TexelsUnderABoxStandingOnTheFloorAreInvalid) {
+  Scene scene;
+  scene.source = "test:box-on-floor";
+  Material white;
+  const uint32_t mat = scene.add_material(white);
+  scene.objects.push_back({"floor", make_quad({-1, 0, 1}, {2, 0, 0}, {0, 0, -2}), mat});
+  scene.objects.push_back({"box", make_box({-0.3f, 0, -0.3f}, {0.3f, 0.5f, 0.3f}), mat});
+  BakeSettings settings;
+  settings.target = BakeTarget::Atlas;
+  settings.atlas.resolution = 64;
+  settings.atlas.uv_set = "0";  // the quad's own uvs: texel (x, y) is at a known floor point
+  settings.rays = 8;
+  settings.objects = {"floor"};
+  const Baked b = bake(scene, settings);
+  const float texel = 2.0f / 64;
+  size_t under = 0, around = 0;
+  for (size_t i = 0; i < b.values.size(); ++i) {
+    const Vec3 p = b.elements.elements[i].position;
+    const float inset = std::max(std::fabs(p.x), std::fabs(p.z)) - 0.3f;  // < 0: under the box
+    if (inset < -1.5f * texel) {
+      EXPECT_EQ(b.values.valid[i], 0) << "under the box at " << p.x << ", " << p.z;
+      ++under;
+    } else if (inset > 1.5f * texel) {
+      EXPECT_EQ(b.values.valid[i], 1) << "beside the box at " << p.x << ", " << p.z;
+      ++around;
+    }
+  }
+  EXPECT_GT(under, 200u);
+  EXPECT_GT(around, 2000u);
+}
+
+// A two-sided card is inside nothing: a texel of builtin:plant's alpha-cut leaf cards is invalid
+// only where the card really is inside geometry, at its base inside the stem (a box of half-width
+// 0.012 around the y axis, the leaves starting 0.01 from the axis), whichever way the cards, the
+// wall and the other leaves face.
+TEST(AtlasBake, AlphaCutLeafCardsAreInsideNothing) {
+  const Scene scene = *make_builtin_scene("plant");
+  BakeSettings settings;
+  settings.target = BakeTarget::Atlas;
+  settings.atlas.resolution = 256;
+  settings.rays = 4;
+  settings.objects = {"leaves"};
+  const Baked b = bake(scene, settings);
+  ASSERT_GT(b.values.size(), 5000u);
+  size_t invalid = 0, in_stem = 0, wrong = 0;
+  for (size_t i = 0; i < b.values.size(); ++i) {
+    const Vec3 p = b.elements.elements[i].position;
+    const float outside = std::max(std::fabs(p.x), std::fabs(p.z)) - 0.012f;  // < 0: inside the stem
+    invalid += b.values.valid[i] ? 0 : 1;
+    if (std::fabs(outside) < 2e-4f) continue;  // on the stem's surface: either
+    in_stem += outside < 0;
+    if ((b.values.valid[i] == 0) != (outside < 0)) {
+      if (++wrong <= 5) ADD_FAILURE() << "texel " << i << " at " << p.x << ", " << p.y << ", " << p.z << ": "
+                                      << (outside < 0 ? "valid inside the stem" : "invalid outside the stem");
+    }
+  }
+  std::printf("%zu of %zu leaf texels invalid, %zu inside the stem\n", invalid, b.values.size(), in_stem);
+  EXPECT_EQ(wrong, 0u) << "of " << b.values.size() << " leaf texels (" << invalid << " invalid, "
+                       << 100.0 * invalid / b.values.size() << " %)";
+  EXPECT_GT(in_stem, 0u) << "the test must see the texels that are inside";
 }
 
 }  // namespace
