@@ -35,6 +35,17 @@ std::vector<BakedMesh> baked_meshes(const Scene& scene, const BakeElements& elem
 // texels are filled and charts dilated by `padding` texels.
 Image lightmap_image(const BakeElements& elements, const BakeValues& values, int padding);
 
+// What W means, for the exports that follow glTF's "1 = unoccluded" (COLOR_0, occlusionTexture):
+// an open point's W is Rave with colour bleeding and 1 without, so they divide by it.
+struct BakeNormalisation {
+  bool color_bleeding = true;
+  Rgb average_reflectivity{1.0f};  // Rave, as the bake used it
+  Rgb ambient_intensity{0.0f};     // IA, recorded beside: a shader's indirect light is R IA W
+  Rgb open_value() const { return color_bleeding ? average_reflectivity : Rgb(1.0f); }
+  // W / open_value() per channel, clamped to [0, 1] (near surfaces brighter than Rave it would exceed 1).
+  Rgb normalised(Rgb w) const;
+};
+
 // The grey value for occlusion maps: the AO when baked, W without colour bleeding, or W's
 // luminance over Rave's (W with colour bleeding tends to Rave in the open), clamped to [0, 1].
 float occlusion_value(Rgb w, const float* ao, bool color_bleeding, Rgb average_reflectivity);
@@ -42,20 +53,23 @@ float occlusion_value(Rgb w, const float* ao, bool color_bleeding, Rgb average_r
 // x,y,z,nx,ny,nz,r,g,b[,ao] per element (the ao column when it was baked), full float precision.
 void write_bake_csv(const std::string& path, const BakeElements& elements, const BakeValues& values);
 // Binary little-endian PLY: float x y z nx ny nz, uchar red green blue (sRGB of W), float
-// obscurance_r/g/b (linear W) and ao.
+// obscurance_r/g/b (linear W) and, when AO was baked, ao.
 void write_bake_ply(const std::string& path, const std::vector<BakedMesh>& meshes);
 
 struct GlbLightmap {
-  std::vector<uint8_t> obscurance_png;  // RGB lightmap (sRGB 8-bit)
+  std::vector<uint8_t> obscurance_png;  // RGB lightmap, normalised W (sRGB 8-bit)
   std::vector<uint8_t> occlusion_png;   // grey occlusion (linear 8-bit)
 };
-// The PNGs a .glb embeds for an atlas bake: the RGB lightmap and its occlusion_value() map.
-// `what` names the output in error messages.
-GlbLightmap glb_lightmap(const Image& lightmap, bool color_bleeding, Rgb average_reflectivity, const std::string& what);
+// The PNGs a .glb embeds for an atlas bake: the lightmap's W normalised (BakeNormalisation) and
+// its occlusion_value() map. `what` names the output in error messages.
+GlbLightmap glb_lightmap(const Image& lightmap, const BakeNormalisation& normalisation, const std::string& what);
 
-// glTF 2.0 binary: one mesh per object, COLOR_0 = W (vertex/patch) or TEXCOORD_1 + the lightmap
-// as the material's occlusionTexture (R channel) with the RGB lightmap kept beside it.
+// glTF 2.0 binary: one mesh per object with the scene's materials (base colour factor and
+// texture, alpha mode and cutoff, double-sidedness, emission), COLOR_0 = normalised W (vertex
+// and patch targets) or TEXCOORD_1 + the lightmap as the material's occlusionTexture (R channel)
+// with the normalised RGB lightmap beside it (extras.obscura_lightmap). The root's
+// extras.obscura says how W was normalised, with Rave and IA.
 void write_bake_glb(const std::string& path, const Scene& scene, const std::vector<BakedMesh>& meshes,
-                    const GlbLightmap* lightmap);
+                    const GlbLightmap* lightmap, const BakeNormalisation& normalisation);
 
 }  // namespace obscura

@@ -8,9 +8,10 @@ namespace obscura {
 
 namespace {
 
-Vec3 on_triangle(const TriangleMesh& mesh, size_t t, Vec2 b) {
-  return mesh.positions[mesh.indices[3 * t]] * (1 - b.x - b.y) + mesh.positions[mesh.indices[3 * t + 1]] * b.x +
-         mesh.positions[mesh.indices[3 * t + 2]] * b.y;
+template <typename T>
+T on_triangle(const std::vector<T>& corners, const std::vector<uint32_t>& indices, size_t t, Vec2 b) {
+  return corners[indices[3 * t]] * (1 - b.x - b.y) + corners[indices[3 * t + 1]] * b.x +
+         corners[indices[3 * t + 2]] * b.y;
 }
 
 void vertex_target(const TriangleMesh& mesh, size_t first, const BakeElements& elements, const BakeValues& values,
@@ -27,12 +28,14 @@ void vertex_target(const TriangleMesh& mesh, size_t first, const BakeElements& e
 
 void patch_target(const TriangleMesh& mesh, size_t first, size_t last, const BakeElements& elements,
                   const BakeValues& values, BakedMesh& out) {
-  // Every patch gets its own three corners, so its value shows flat, as it was baked.
+  // Every patch gets its own three corners, so its value shows flat, as it was baked; the texture
+  // coordinates are the triangle's at those corners.
   for (size_t i = first; i < last; ++i) {
     const BakeElement& e = elements.elements[i];
     for (int k = 0; k < 3; ++k) {
       out.indices.push_back(static_cast<uint32_t>(out.positions.size()));
-      out.positions.push_back(on_triangle(mesh, e.triangle, e.corner[k]));
+      out.positions.push_back(on_triangle(mesh.positions, mesh.indices, e.triangle, e.corner[k]));
+      if (!mesh.uvs.empty()) out.uvs.push_back(on_triangle(mesh.uvs, mesh.indices, e.triangle, e.corner[k]));
       out.normals.push_back(e.geometric_normal);
       out.obscurance.push_back(values.obscurance[i]);
       if (!values.ao.empty()) out.ao.push_back(values.ao[i]);

@@ -4,11 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <map>
 
 #include "bake/bake_export.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "image/image_io.h"
 
 namespace obscura {
 
@@ -80,38 +83,112 @@ class GlbBuilder {
 
 float unit(float v) { return v > 0 ? std::min(v, 1.0f) : 0.0f; }
 
+constexpr int kLinear = 9729, kRepeat = 10497, kClampToEdge = 33071;
+
+// A material's base colour image for glTF: its colour texture (or white) with, for cut-out and
+// blended materials, the coverage texture's alpha, which glTF keeps in the same image. The
+// coverage is sampled at the colour texels' centres when the two textures differ in size.
+Texture base_color_image(const Material& m) {
+  const bool coverage = m.is_alpha_cut() && m.alpha_texture;
+  const Texture* colour = m.color_texture.get();
+  if (!coverage || m.alpha_texture.get() == colour) return *colour;
+  const Texture& alpha = *m.alpha_texture;
+  const int w = colour ? colour->width() : alpha.width(), h = colour ? colour->height() : alpha.height();
+  std::vector<Rgb> texels = colour ? colour->texels() : std::vector<Rgb>(size_t(w) * h, Rgb(1.0f));
+  std::vector<float> a(size_t(w) * h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) a[size_t(y) * w + x] = alpha.alpha({(x + 0.5f) / w, 1 - (y + 0.5f) / h});
+  return Texture(w, h, std::move(texels), std::move(a));
+}
+
+// The glTF material of `m`: what the renderer sees of its diffuse lobe (base colour = colour x
+// diffuse fraction, times the texture), its coverage, sides and emission. Mirrors and glass have
+// no lobe here.
+nlohmann::json gltf_material(const Material& m, int base_texture) {
+  const Rgb base = m.color * m.diffuse;
+  const float alpha = m.is_alpha_cut() ? unit(m.alpha_factor) : 1.0f;
+  nlohmann::json pbr = {{"baseColorFactor", {unit(base.r), unit(base.g), unit(base.b), alpha}},
+                        {"metallicFactor", 0.0},
+                        {"roughnessFactor", 1.0}};
+  if (base_texture >= 0) pbr["baseColorTexture"] = {{"index", base_texture}, {"texCoord", 0}};
+  nlohmann::json mat = {
+      {"name", m.name.empty() ? "material" : m.name}, {"pbrMetallicRoughness", pbr}, {"doubleSided", m.two_sided}};
+  if (m.is_alpha_cut()) {
+    if (m.alpha_mode == Material::AlphaMode::kBlend) {
+      mat["alphaMode"] = "BLEND";
+    } else {
+      mat["alphaMode"] = "MASK";
+      mat["alphaCutoff"] = m.alpha_cutoff;
+    }
+  }
+  if (m.emission.max_component() > 0)
+    mat["emissiveFactor"] = {unit(m.emission.r), unit(m.emission.g), unit(m.emission.b)};
+  return mat;
+}
+
+std::string rgb_text(Rgb c) {
+  char text[96];
+  std::snprintf(text, sizeof text, "(%.6g, %.6g, %.6g)", c.r, c.g, c.b);
+  return text;
+}
+
 }  // namespace
 
 void write_bake_glb(const std::string& path, const Scene& scene, const std::vector<BakedMesh>& meshes,
-                    const GlbLightmap* lightmap) {
+                    const GlbLightmap* lightmap, const BakeNormalisation& normalisation) {
   GlbBuilder glb;
   nlohmann::json document = {{"asset", {{"version", "2.0"}, {"generator", "obscura bake"}}}, {"scene", 0}};
   nlohmann::json nodes = nlohmann::json::array(), gltf_meshes = nlohmann::json::array();
+  nlohmann::json images = nlohmann::json::array(), textures = nlohmann::json::array();
+  nlohmann::json samplers = nlohmann::json::array();
+  const auto add_image = [&](const std::vector<uint8_t>& png, const std::string& name, int sampler) {
+    const int view = glb.add_view(png.data(), png.size(), 0);
+    images.push_back({{"bufferView", view}, {"mimeType", "image/png"}, {"name", name}});
+    textures.push_back({{"source", images.size() - 1}, {"sampler", sampler}});
+    return static_cast<int>(textures.size() - 1);
+  };
+
+  // Only the materials the exported meshes use (--objects leaves the others out).
+  std::vector<int> material_slot(scene.materials.size(), -1);
+  std::vector<uint32_t> used;
+  for (const BakedMesh& m : meshes) {
+    if (m.indices.empty()) continue;
+    const uint32_t i = m.material < scene.materials.size() ? m.material : 0;
+    if (!scene.materials.empty() && material_slot[i] < 0) {
+      material_slot[i] = static_cast<int>(used.size());
+      used.push_back(i);
+    }
+  }
+
+  // Base colour images, one per distinct (colour, coverage) pair; tiled like the renderer's lookups.
+  std::map<std::pair<const Texture*, const Texture*>, int> base_textures;
+  std::vector<int> base_texture_of(used.size(), -1);
+  for (size_t k = 0; k < used.size(); ++k) {
+    const Material& m = scene.materials[used[k]];
+    const Texture* coverage = m.is_alpha_cut() ? m.alpha_texture.get() : nullptr;
+    if (!m.color_texture && !coverage) continue;
+    const auto key = std::make_pair(m.color_texture.get(), coverage);
+    if (!base_textures.count(key)) {
+      if (samplers.empty())
+        samplers.push_back({{"magFilter", kLinear}, {"minFilter", kLinear}, {"wrapS", kRepeat}, {"wrapT", kRepeat}});
+      base_textures[key] = add_image(encode_texture_png(base_color_image(m), path), m.name + " base colour", 0);
+    }
+    base_texture_of[k] = base_textures[key];
+  }
 
   int occlusion_texture = -1, lightmap_texture = -1;
   if (lightmap) {
-    const int occlusion_view = glb.add_view(lightmap->occlusion_png.data(), lightmap->occlusion_png.size(), 0);
-    const int obscurance_view = glb.add_view(lightmap->obscurance_png.data(), lightmap->obscurance_png.size(), 0);
-    document["images"] = {{{"bufferView", occlusion_view}, {"mimeType", "image/png"}, {"name", "occlusion"}},
-                          {{"bufferView", obscurance_view}, {"mimeType", "image/png"}, {"name", "obscurance"}}};
     // Lightmaps are never tiled: clamp, so bilinear filtering at the border stays inside.
-    document["samplers"] = {{{"magFilter", 9729}, {"minFilter", 9729}, {"wrapS", 33071}, {"wrapT", 33071}}};
-    document["textures"] = {{{"source", 0}, {"sampler", 0}}, {{"source", 1}, {"sampler", 0}}};
-    occlusion_texture = 0;
-    lightmap_texture = 1;
+    samplers.push_back(
+        {{"magFilter", kLinear}, {"minFilter", kLinear}, {"wrapS", kClampToEdge}, {"wrapT", kClampToEdge}});
+    const int clamp = static_cast<int>(samplers.size() - 1);
+    occlusion_texture = add_image(lightmap->occlusion_png, "occlusion", clamp);
+    lightmap_texture = add_image(lightmap->obscurance_png, "obscurance", clamp);
   }
 
   nlohmann::json materials = nlohmann::json::array();
-  for (const Material& m : scene.materials) {
-    const Rgb base = m.color * m.diffuse;
-    nlohmann::json mat = {{"name", m.name.empty() ? "material" : m.name},
-                          {"pbrMetallicRoughness",
-                           {{"baseColorFactor", {unit(base.r), unit(base.g), unit(base.b), 1.0}},
-                            {"metallicFactor", 0.0},
-                            {"roughnessFactor", 1.0}}},
-                          {"doubleSided", m.two_sided}};
-    if (m.emission.max_component() > 0)
-      mat["emissiveFactor"] = {unit(m.emission.r), unit(m.emission.g), unit(m.emission.b)};
+  for (size_t k = 0; k < used.size(); ++k) {
+    nlohmann::json mat = gltf_material(scene.materials[used[k]], base_texture_of[k]);
     if (lightmap) {
       mat["occlusionTexture"] = {{"index", occlusion_texture}, {"texCoord", 1}};
       // glTF has no lightmap slot: the RGB obscurance map is named here for engines that use it.
@@ -141,27 +218,31 @@ void write_bake_glb(const std::string& path, const Scene& scene, const std::vect
     }
     if (!m.obscurance.empty()) {
       buffer.clear();
-      for (Rgb c : m.obscurance) buffer.insert(buffer.end(), {unit(c.r), unit(c.g), unit(c.b)});
+      for (Rgb c : m.obscurance) {
+        const Rgb v = normalisation.normalised(c);
+        buffer.insert(buffer.end(), {v.r, v.g, v.b});
+      }
       attributes["COLOR_0"] = glb.add_accessor(buffer, 3, "VEC3", false);
     }
-    // glTF puts the uv origin at the image's top left: v flips.
-    if (!m.uvs.empty()) {
+    const int material =
+        scene.materials.empty() ? 0 : material_slot[m.material < scene.materials.size() ? m.material : 0];
+    const bool textured = !scene.materials.empty() && base_texture_of[size_t(material)] >= 0;
+    // glTF puts the uv origin at the image's top left: v flips. A textured mesh without texture
+    // coordinates is looked up at uv (0, 0), as the renderer does; TEXCOORD_1 needs a TEXCOORD_0
+    // before it, which otherwise repeats the lightmap's.
+    const std::vector<Vec2> origin(m.uvs.empty() && textured ? m.positions.size() : 0, Vec2{0, 0});
+    const std::vector<Vec2>& uv0 = !m.uvs.empty() ? m.uvs : textured ? origin : m.lightmap_uvs;
+    if (!uv0.empty()) {
       buffer.clear();
-      for (Vec2 uv : m.uvs) buffer.insert(buffer.end(), {uv.x, 1.0f - uv.y});
+      for (Vec2 uv : uv0) buffer.insert(buffer.end(), {uv.x, 1.0f - uv.y});
       attributes["TEXCOORD_0"] = glb.add_accessor(buffer, 2, "VEC2", false);
     }
     if (!m.lightmap_uvs.empty()) {
-      if (m.uvs.empty()) {  // TEXCOORD_1 needs a TEXCOORD_0 before it: repeat the lightmap's
-        buffer.clear();
-        for (Vec2 uv : m.lightmap_uvs) buffer.insert(buffer.end(), {uv.x, 1.0f - uv.y});
-        attributes["TEXCOORD_0"] = glb.add_accessor(buffer, 2, "VEC2", false);
-      }
       buffer.clear();
       for (Vec2 uv : m.lightmap_uvs) buffer.insert(buffer.end(), {uv.x, 1.0f - uv.y});
       attributes["TEXCOORD_1"] = glb.add_accessor(buffer, 2, "VEC2", false);
     }
     const int indices = glb.add_indices(m.indices);
-    const uint32_t material = m.material < scene.materials.size() ? m.material : 0;
     gltf_meshes.push_back({{"name", m.name},
                            {"primitives", {{{"attributes", attributes}, {"indices", indices}, {"material", material},
                                             {"mode", 4}}}}});
@@ -173,6 +254,28 @@ void write_bake_glb(const std::string& path, const Scene& scene, const std::vect
   document["meshes"] = gltf_meshes;
   document["materials"] = materials;
   document["scenes"] = {{{"nodes", scene_nodes}}};
+  if (!images.empty()) {
+    document["images"] = images;
+    document["textures"] = textures;
+    document["samplers"] = samplers;
+  }
+  const std::string open = normalisation.color_bleeding ? "Rave " + rgb_text(normalisation.average_reflectivity) : "1";
+  document["extras"] = {
+      {"obscura",
+       {{"W_normalisation",
+         "COLOR_0 and extras.obscura_lightmap hold W / W_open per channel, clamped to [0, 1], where W_open = " + open +
+             " is the obscurance of an unoccluded point (" +
+             (normalisation.color_bleeding ? "colour bleeding" : "no colour bleeding") +
+             "); occlusionTexture holds the AO when baked, else luminance(W) / luminance(W_open), clamped. Raw W is in "
+             "the bake's EXR and CSV outputs."},
+        {"color_bleeding", normalisation.color_bleeding},
+        {"W_open", {normalisation.open_value().r, normalisation.open_value().g, normalisation.open_value().b}},
+        {"Rave",
+         {normalisation.average_reflectivity.r, normalisation.average_reflectivity.g,
+          normalisation.average_reflectivity.b}},
+        {"IA",
+         {normalisation.ambient_intensity.r, normalisation.ambient_intensity.g, normalisation.ambient_intensity.b}},
+        {"indirect_light", "base colour x IA x W = base colour x IA x W_open x COLOR_0"}}}};
   std::string bytes;
   try {
     bytes = glb.finish(document);

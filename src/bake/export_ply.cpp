@@ -17,6 +17,9 @@ void put(std::string& out, T v) {
 
 void write_bake_ply(const std::string& path, const std::vector<BakedMesh>& meshes) {
   size_t vertices = 0, faces = 0;
+  // An ao property only when AO was baked: a column of zeros would read as "fully occluded".
+  bool ao = false;
+  for (const BakedMesh& m : meshes) ao = ao || !m.ao.empty();
   for (const BakedMesh& m : meshes) {
     if (m.obscurance.size() != m.positions.size())
       throw InputError(path, "", "PLY holds per-vertex values: bake --target vertex or patch (atlases go to .glb)");
@@ -24,21 +27,23 @@ void write_bake_ply(const std::string& path, const std::vector<BakedMesh>& meshe
     faces += m.indices.size() / 3;
   }
   if (vertices > UINT32_MAX) throw InputError(path, "", "too many vertices for a PLY file");
-  std::string out =
-      "ply\nformat binary_little_endian 1.0\ncomment obscura bake: red/green/blue are sRGB of the obscurance W,"
-      " obscurance_r/g/b linear W\nelement vertex " +
-      std::to_string(vertices) +
-      "\nproperty float x\nproperty float y\nproperty float z\nproperty float nx\nproperty float ny\nproperty float nz\n"
-      "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty float obscurance_r\n"
-      "property float obscurance_g\nproperty float obscurance_b\nproperty float ao\nelement face " +
-      std::to_string(faces) + "\nproperty list uchar uint vertex_indices\nend_header\n";
+  std::string out = "ply\nformat binary_little_endian 1.0\n"
+                    "comment obscura bake: red/green/blue are sRGB of the obscurance W, obscurance_r/g/b linear W\n"
+                    "element vertex " +
+                    std::to_string(vertices) + "\n";
+  for (const char* p : {"x", "y", "z", "nx", "ny", "nz"}) out += std::string("property float ") + p + "\n";
+  out += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
+  for (const char* p : {"obscurance_r", "obscurance_g", "obscurance_b"}) out += std::string("property float ") + p + "\n";
+  if (ao) out += "property float ao\n";
+  out += "element face " + std::to_string(faces) + "\nproperty list uchar uint vertex_indices\nend_header\n";
   for (const BakedMesh& m : meshes) {
     for (size_t v = 0; v < m.positions.size(); ++v) {
       const Vec3 p = m.positions[v], n = m.normals.empty() ? Vec3{0, 0, 0} : m.normals[v];
       const Rgb w = m.obscurance[v];
       for (float f : {p.x, p.y, p.z, n.x, n.y, n.z}) put(out, f);
       for (int c = 0; c < 3; ++c) put(out, to_srgb8(w[c]));
-      for (float f : {w.r, w.g, w.b, m.ao.empty() ? 0.0f : m.ao[v]}) put(out, f);
+      for (float f : {w.r, w.g, w.b}) put(out, f);
+      if (ao) put(out, m.ao.empty() ? 0.0f : m.ao[v]);
     }
   }
   uint32_t base = 0;

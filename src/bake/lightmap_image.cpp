@@ -17,16 +17,30 @@ float occlusion_value(Rgb w, const float* ao, bool color_bleeding, Rgb average_r
   return v > 0 ? std::min(v, 1.0f) : 0.0f;  // NaN -> 0
 }
 
-GlbLightmap glb_lightmap(const Image& lightmap, bool color_bleeding, Rgb average_reflectivity, const std::string& what) {
-  Image occlusion(lightmap.width, lightmap.height);
-  ImageLayer& grey = occlusion.add_layer("occlusion");
+Rgb BakeNormalisation::normalised(Rgb w) const {
+  const Rgb open = open_value();
+  Rgb out;
+  for (int c = 0; c < 3; ++c) {
+    const float v = open[c] > 0 ? w[c] / open[c] : 0.0f;
+    out[c] = v > 0 ? std::min(v, 1.0f) : 0.0f;  // NaN -> 0
+  }
+  return out;
+}
+
+GlbLightmap glb_lightmap(const Image& lightmap, const BakeNormalisation& normalisation, const std::string& what) {
+  Image maps(lightmap.width, lightmap.height);
+  ImageLayer& grey = maps.add_layer("occlusion");
+  ImageLayer& colour = maps.add_layer("obscurance");
   const ImageLayer* w = lightmap.find("obscurance");
   const ImageLayer* ao = lightmap.find("ao");
   if (!w) throw InputError(what, "", "the lightmap has no obscurance layer");
-  for (size_t k = 0; k < grey.pixels.size(); ++k)
-    grey.pixels[k] = Rgb(occlusion_value(w->pixels[k], ao ? &ao->pixels[k].r : nullptr, color_bleeding, average_reflectivity));
-  return {encode_png(lightmap, "obscurance", PngEncoding::Srgb8, what),
-          encode_png(occlusion, "occlusion", PngEncoding::Linear8, what)};
+  for (size_t k = 0; k < grey.pixels.size(); ++k) {
+    grey.pixels[k] = Rgb(occlusion_value(w->pixels[k], ao ? &ao->pixels[k].r : nullptr, normalisation.color_bleeding,
+                                         normalisation.average_reflectivity));
+    colour.pixels[k] = normalisation.normalised(w->pixels[k]);
+  }
+  return {encode_png(maps, "obscurance", PngEncoding::Srgb8, what),
+          encode_png(maps, "occlusion", PngEncoding::Linear8, what)};
 }
 
 Image lightmap_image(const BakeElements& elements, const BakeValues& values, int padding) {

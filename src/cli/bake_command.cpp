@@ -250,9 +250,11 @@ int run_bake_command(const BakeOptions& o) {
       write_png(out, *lightmap, "obscurance", o.png_depth == 16 ? PngEncoding::Linear16 : PngEncoding::Srgb8);
     else if (ext == ".json") write_file_atomically(out, summary.dump(2) + "\n");
     else if (ext == ".glb") {
+      const BakeNormalisation normalisation{obscurance.color_bleeding, ambient.average_reflectivity,
+                                            ambient.ambient_intensity};
       std::optional<GlbLightmap> maps;
-      if (lightmap) maps = glb_lightmap(*lightmap, obscurance.color_bleeding, ambient.average_reflectivity, out);
-      write_bake_glb(out, loaded.scene, get_meshes(), maps ? &*maps : nullptr);
+      if (lightmap) maps = glb_lightmap(*lightmap, normalisation, out);
+      write_bake_glb(out, loaded.scene, get_meshes(), maps ? &*maps : nullptr, normalisation);
     }
   }
   if (!o.preview.empty()) {

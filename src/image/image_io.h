@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "image/image.h"
+#include "image/texture.h"
 #include "image/tone_map.h"
 
 namespace obscura {
@@ -23,6 +24,10 @@ enum class PngEncoding {
 // write_png does.
 std::vector<uint8_t> encode_png(const Image& image, const std::string& layer, PngEncoding encoding,
                                 const std::string& what, const ToneMap& tone = {});
+
+// A colour texture as an 8-bit PNG: sRGB colour, plus its alpha channel (linear coverage) when
+// it has one, row 0 at the top. For embedding a scene's textures (glTF base colour images).
+std::vector<uint8_t> encode_texture_png(const Texture& texture, const std::string& what);
 
 // Writes encode_png's bytes through a temporary file and a rename.
 void write_png(const std::string& path, const Image& image, const std::string& layer, PngEncoding encoding,

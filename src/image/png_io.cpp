@@ -173,6 +173,39 @@ std::vector<uint8_t> encode_png(const Image& image, const std::string& layer_nam
   return out;
 }
 
+std::vector<uint8_t> encode_texture_png(const Texture& texture, const std::string& what) {
+  if (texture.width() <= 0 || texture.height() <= 0) throw InputError(what, "", "cannot write an empty texture");
+  const bool alpha = texture.has_alpha();
+  const size_t channels = alpha ? 4 : 3;
+  const std::vector<Rgb>& texels = texture.texels();
+  std::vector<uint8_t> bytes(texels.size() * channels);
+  for (size_t i = 0; i < texels.size(); ++i) {
+    for (int c = 0; c < 3; ++c) bytes[i * channels + size_t(c)] = to_srgb8(texels[i][c]);
+    if (alpha) {
+      const float a = texture.alpha_values()[i];
+      bytes[i * channels + 3] = static_cast<uint8_t>((a > 0 ? (a < 1 ? a : 1.0f) : 0.0f) * 255.0f + 0.5f);
+    }
+  }
+  png_image png;
+  std::memset(&png, 0, sizeof(png));
+  png.version = PNG_IMAGE_VERSION;
+  png.width = static_cast<png_uint_32>(texture.width());
+  png.height = static_cast<png_uint_32>(texture.height());
+  png.format = alpha ? PNG_FORMAT_RGBA : PNG_FORMAT_RGB;
+  png_alloc_size_t size = 0;
+  std::vector<uint8_t> out;
+  for (int pass = 0; pass < 2; ++pass) {  // the first pass measures
+    if (pass == 1) out.resize(size);
+    if (!png_image_write_to_memory(&png, pass ? out.data() : nullptr, &size, 0, bytes.data(), 0, nullptr)) {
+      const std::string message = png.message;
+      png_image_free(&png);
+      throw InputError(what, "", "cannot encode PNG: " + message);
+    }
+  }
+  out.resize(size);
+  return out;
+}
+
 void write_png(const std::string& path, const Image& image, const std::string& layer, PngEncoding encoding,
                const ToneMap& tone) {
   const std::vector<uint8_t> bytes = encode_png(image, layer, encoding, path, tone);

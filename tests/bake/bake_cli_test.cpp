@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -16,6 +17,9 @@
 #include <thread>
 
 #include "image/image_io.h"
+#include "image/tone_map.h"
+#include "scene/builtin_scenes.h"
+#include "scene/scene_loader.h"
 #include "support/command.h"
 
 namespace fs = std::filesystem;
@@ -247,6 +251,171 @@ TEST_F(BakeCli, ResumeWithoutACheckpointStartsFromScratch) {
   ASSERT_EQ(plain.exit_code, 0) << plain.output;
   EXPECT_EQ(file_bytes(path("a.csv")), file_bytes(path("b.csv")));
   EXPECT_FALSE(fs::exists(path("none.ckpt")));
+}
+
+// A .glb read back by hand: its JSON and binary chunks, and float accessors.
+struct Glb {
+  nlohmann::json json;
+  std::string bin;
+  explicit Glb(const std::string& file) {
+    const std::string bytes = file_bytes(file);
+    uint32_t json_length = 0;
+    std::memcpy(&json_length, bytes.data() + 12, 4);
+    json = nlohmann::json::parse(bytes.substr(20, json_length));
+    bin = bytes.substr(20 + json_length + 8);
+  }
+  std::vector<float> floats(int accessor) const {
+    const nlohmann::json& a = json["accessors"][accessor];
+    const nlohmann::json& view = json["bufferViews"][a["bufferView"].get<int>()];
+    std::vector<float> out(view["byteLength"].get<size_t>() / 4);
+    std::memcpy(out.data(), bin.data() + view["byteOffset"].get<size_t>(), out.size() * 4);
+    return out;
+  }
+};
+
+// COLOR_0 follows glTF's meaning, 1 = unoccluded: with colour bleeding it is W / Rave per channel
+// (clamped to 1), W being the CSV's raw value, and the file says so in its extras.
+TEST_F(BakeCli, GlbColoursAreWOverRave) {
+  const auto r = run_obscura("bake builtin:cornell-box --rays 64 -o " + path("c.glb") + " -o " + path("c.csv") +
+                             " -o " + path("c.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  expect_valid_gltf(path("c.glb"));
+  const nlohmann::json summary = nlohmann::json::parse(std::ifstream(path("c.json")));
+  const std::vector<float> rave = summary["Rave"].get<std::vector<float>>();
+  const Glb glb(path("c.glb"));
+  const nlohmann::json& extras = glb.json["extras"]["obscura"];
+  EXPECT_EQ(extras["W_open"].get<std::vector<float>>(), rave);
+  EXPECT_EQ(extras["color_bleeding"], true);
+  EXPECT_NE(extras["W_normalisation"].get<std::string>().find("W / W_open"), std::string::npos);
+  std::vector<float> colours;
+  for (const auto& mesh : glb.json["meshes"]) {
+    const std::vector<float> c = glb.floats(mesh["primitives"][0]["attributes"]["COLOR_0"].get<int>());
+    colours.insert(colours.end(), c.begin(), c.end());
+  }
+  std::string header;
+  const auto rows = read_csv(path("c.csv"), &header);
+  ASSERT_EQ(colours.size(), 3 * rows.size()) << "one colour per baked vertex, in the same order";
+  size_t open = 0;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    for (int c = 0; c < 3; ++c) {
+      const double expected = std::min(1.0, rows[i][6 + c] / rave[c]);
+      ASSERT_NEAR(colours[3 * i + c], expected, 1e-6 * expected + 1e-7) << "vertex " << i << " channel " << c;
+    }
+    open += colours[3 * i] > 0.999f ? 1 : 0;
+  }
+  EXPECT_GT(open, 0u) << "the box's open front edge must reach 1";
+}
+
+// An open plane is unoccluded everywhere: COLOR_0 is 1 with and without colour bleeding.
+TEST_F(BakeCli, GlbColourOfAnOpenPointIsOne) {
+  for (const char* bleeding : {"on", "off"}) {
+    const auto r = run_obscura(std::string("bake builtin:open-plane --rays 16 --color-bleeding ") + bleeding + " -o " +
+                               path("o.glb"));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const Glb glb(path("o.glb"));
+    for (const auto& mesh : glb.json["meshes"])
+      for (float c : glb.floats(mesh["primitives"][0]["attributes"]["COLOR_0"].get<int>()))
+        ASSERT_NEAR(c, 1.0f, 1e-6f) << "colour bleeding " << bleeding;
+  }
+}
+
+// The base colour textures, their alpha, the alpha mode and cutoff survive the export: the .glb,
+// read back with obscura's own importer, has the source's materials texel for texel (up to the
+// 8-bit sRGB of a PNG), on every target.
+TEST_F(BakeCli, GlbKeepsTexturesAndAlphaAndReadsBack) {
+  const obscura::Scene source = *obscura::make_builtin_scene("plant");
+  const obscura::Material* leaf = nullptr;
+  for (const obscura::Material& m : source.materials) leaf = m.name == "leaf" ? &m : leaf;
+  ASSERT_TRUE(leaf && leaf->color_texture && leaf->alpha_texture);
+  for (const char* target : {"vertex", "patch --patch-size 0.2", "atlas --resolution 128"}) {
+    const auto r = run_obscura(std::string("bake builtin:plant --rays 4 --target ") + target + " -o " + path("p.glb"));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    expect_valid_gltf(path("p.glb"));
+    const obscura::Scene back = obscura::load_scene(path("p.glb"));
+    const obscura::Material* read = nullptr;
+    for (const obscura::Material& m : back.materials) read = m.name == "leaf" ? &m : read;
+    ASSERT_TRUE(read) << target;
+    ASSERT_TRUE(read->color_texture) << target;
+    ASSERT_EQ(read->alpha_texture, read->color_texture) << target << ": glTF keeps coverage in the base colour's alpha";
+    EXPECT_EQ(read->alpha_mode, obscura::Material::AlphaMode::kMask);
+    EXPECT_EQ(read->alpha_cutoff, leaf->alpha_cutoff);
+    const obscura::Texture& a = *leaf->color_texture;
+    const obscura::Texture& b = *read->color_texture;
+    ASSERT_EQ(b.width(), a.width());
+    ASSERT_EQ(b.height(), a.height());
+    for (size_t i = 0; i < a.texels().size(); ++i) {
+      for (int c = 0; c < 3; ++c)
+        ASSERT_EQ(obscura::to_srgb8(b.texels()[i][c]), obscura::to_srgb8(a.texels()[i][c])) << target << " texel " << i;
+      ASSERT_NEAR(b.alpha_values()[i], a.alpha_values()[i], 0.5 / 255 + 1e-6) << target << " texel " << i;
+    }
+    // The diffuse reflectivity the renderer sees: the base colour factor carries colour x diffuse.
+    for (const obscura::Vec2 uv : {obscura::Vec2{0.5f, 0.5f}, obscura::Vec2{0.3f, 0.8f}}) {
+      const obscura::Rgb want = leaf->diffuse_reflectivity(uv), got = read->diffuse_reflectivity(uv);
+      for (int c = 0; c < 3; ++c) EXPECT_NEAR(got[c], want[c], 0.01 * want[c] + 1e-3) << target;
+    }
+    // The leaves' texture coordinates came along: the cut-out outline is where it was.
+    size_t leaves = 0;
+    for (const obscura::SceneObject& o : back.objects)
+      if (o.name == "leaves") {
+        ++leaves;
+        EXPECT_FALSE(o.mesh.uvs.empty()) << target;
+      }
+    EXPECT_EQ(leaves, 1u) << target;
+  }
+}
+
+// A JSON material with separate colour and alpha textures of different sizes and blended
+// coverage: one RGBA image with the alpha resampled, alphaMode BLEND.
+TEST_F(BakeCli, GlbJoinsColourAndAlphaTexturesAndKeepsBlend) {
+  obscura::Image colour(8, 8);
+  colour.add_layer("rgb");
+  for (size_t i = 0; i < colour.pixel_count(); ++i)
+    colour.layers[0].pixels[i] = obscura::Rgb(float(i % 8) / 8, 0.5f, 0.25f);
+  obscura::write_png(path("colour.png"), colour, "rgb");
+  std::vector<float> coverage(4 * 4);
+  for (size_t i = 0; i < coverage.size(); ++i) coverage[i] = (i % 4) < 2 ? 1.0f : 0.25f;
+  const obscura::Texture alpha(4, 4, std::vector<obscura::Rgb>(16, obscura::Rgb(1.0f)), coverage);
+  const std::vector<uint8_t> png = obscura::encode_texture_png(alpha, "alpha.png");
+  std::ofstream(path("alpha.png"), std::ios::binary).write(reinterpret_cast<const char*>(png.data()), png.size());
+  std::ofstream(path("s.json")) << R"({"version": 1,
+    "materials": {"veil": {"color": [0.9, 0.9, 0.9], "texture": "colour.png", "alpha": "alpha.png", "alpha_mode": "blend"},
+                  "ground": {}},
+    "objects": [{"name": "ground", "quad": {"corner": [-1, 0, 1], "edge_u": [2, 0, 0], "edge_v": [0, 0, -2]}, "material": "ground"},
+                {"name": "veil", "quad": {"corner": [-0.5, 0.3, 0.5], "edge_u": [1, 0, 0], "edge_v": [0, 0, -1]}, "material": "veil"}],
+    "lights": [{"type": "directional", "direction": [0, -1, 0], "irradiance": [1, 1, 1]}]})";
+  const auto r = run_obscura("bake " + path("s.json") + " --rays 8 -o " + path("s.glb"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  expect_valid_gltf(path("s.glb"));
+  const obscura::Scene back = obscura::load_scene(path("s.glb"));
+  const obscura::Material* veil = nullptr;
+  for (const obscura::Material& m : back.materials) veil = m.name == "veil" ? &m : veil;
+  ASSERT_TRUE(veil && veil->color_texture);
+  EXPECT_EQ(veil->alpha_mode, obscura::Material::AlphaMode::kBlend);
+  ASSERT_EQ(veil->alpha_texture, veil->color_texture);
+  EXPECT_EQ(veil->color_texture->width(), 8);
+  // At the colour texels' centres the joined image holds the alpha texture's coverage there.
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 8; ++x)
+      ASSERT_NEAR(veil->alpha_texture->alpha_values()[size_t(y) * 8 + x],
+                  alpha.alpha({(x + 0.5f) / 8, 1 - (y + 0.5f) / 8}), 0.5 / 255 + 1e-6)
+          << x << ", " << y;
+}
+
+// The PLY has an ao property only when --ao asked for it.
+TEST_F(BakeCli, PlyHasAoOnlyWithAo) {
+  for (const bool ao : {false, true}) {
+    const auto r =
+        run_obscura(std::string("bake builtin:cornell-box --rays 8 ") + (ao ? "--ao " : "") + "-o " + path("m.ply"));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const std::string bytes = file_bytes(path("m.ply"));
+    const std::string header = bytes.substr(0, bytes.find("end_header"));
+    EXPECT_EQ(header.find("property float ao") != std::string::npos, ao) << header;
+    // Every vertex record has the size the header declares: 6 + 3 + (ao) floats and 3 bytes.
+    const size_t vertices = std::stoul(header.substr(header.find("element vertex ") + 15));
+    const size_t faces = std::stoul(header.substr(header.find("element face ") + 13));
+    const size_t body = bytes.size() - (bytes.find("end_header\n") + 11);
+    EXPECT_EQ(body, vertices * (4 * (ao ? 10 : 9) + 3) + faces * 13);
+  }
 }
 
 }  // namespace
