@@ -38,7 +38,9 @@ uint64_t hash_vector(uint64_t h, const std::vector<T>& v) {
   return hash_bytes(hash_combine(h, v.size()), v.data(), v.size() * sizeof(T));
 }
 
-uint64_t hash_text(uint64_t h, const std::string& s) { return hash_bytes(hash_combine(h, s.size()), s.data(), s.size()); }
+uint64_t hash_text(uint64_t h, const std::string& s) {
+  return hash_bytes(hash_combine(h, s.size()), s.data(), s.size());
+}
 
 uint64_t hash_json(uint64_t h, const nlohmann::json& j) { return hash_text(h, j.dump()); }
 
@@ -65,7 +67,8 @@ std::vector<std::string> display_names(const std::vector<T>& items) {
 
 void add_settings(PartList& list, const nlohmann::json& j, const std::string& path) {
   if (j.is_object() && !j.empty()) {
-    for (const auto& item : j.items()) add_settings(list, item.value(), path.empty() ? item.key() : path + "." + item.key());
+    for (const auto& item : j.items())
+      add_settings(list, item.value(), path.empty() ? item.key() : path + "." + item.key());
     return;
   }
   uint64_t& h = list.add("setting '" + path + "'");
@@ -78,10 +81,10 @@ void add_elements(PartList& list, const BakeElements& e) {
   h = hash_combine(h, e.elements.size());
   // Field by field: the structs have padding, whose bytes are not defined.
   for (const BakeElement& x : e.elements) {
-    const float f[] = {x.position.x,  x.position.y,  x.position.z,  x.origin.x,    x.origin.y,    x.origin.z,
-                       x.normal.x,    x.normal.y,    x.normal.z,    x.geometric_normal.x, x.geometric_normal.y,
-                       x.geometric_normal.z,         x.area,        x.corner[0].x, x.corner[0].y, x.corner[1].x,
-                       x.corner[1].y, x.corner[2].x, x.corner[2].y};
+    const float f[] = {x.position.x,         x.position.y,         x.position.z,  x.origin.x,    x.origin.y,
+                       x.origin.z,           x.normal.x,           x.normal.y,    x.normal.z,    x.geometric_normal.x,
+                       x.geometric_normal.y, x.geometric_normal.z, x.area,        x.corner[0].x, x.corner[0].y,
+                       x.corner[1].x,        x.corner[1].y,        x.corner[2].x, x.corner[2].y};
     h = hash_combine(h, uint64_t(x.object) << 32 | x.triangle);
     h = hash_combine(h, x.usable);
     h = hash_bytes(h, f, sizeof f);
@@ -167,7 +170,8 @@ BakeFingerprint bake_fingerprint(const Scene& scene, const nlohmann::json& setti
     lightmap_uvs = hash_vector(lightmap_uvs, o.mesh.lightmap_uvs);
   }
 
-  const nlohmann::json* obscurance = settings.is_object() && settings.contains("obscurance") ? &settings["obscurance"] : nullptr;
+  const nlohmann::json* obscurance =
+      settings.is_object() && settings.contains("obscurance") ? &settings["obscurance"] : nullptr;
   if (obscurance && obscurance->is_object() && obscurance->value("ambient", "") == "lightshot") {
     uint64_t& h = list.add("lights");
     for (const PointLight& l : scene.point_lights) {
@@ -244,8 +248,8 @@ void load_checkpoint(const std::string& path, BakeCheckpoint& checkpoint, BakeVa
   if (std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) {
     const std::string version = bytes.substr(prefix, bytes.find('\n', prefix) - prefix).substr(0, 16);
     throw InputError(path, "",
-                     "checkpoint format version '" + version + "' (this build writes version 2); delete it or bake "
-                     "without --resume");
+                     "checkpoint format version '" + version +
+                         "' (this build writes version 2); delete it or bake without --resume");
   }
   uint64_t stored_sum;
   std::memcpy(&stored_sum, bytes.data() + bytes.size() - 8, 8);
@@ -279,11 +283,13 @@ void load_checkpoint(const std::string& path, BakeCheckpoint& checkpoint, BakeVa
                      refused + ": it holds " + std::to_string(elements) + " elements, this bake has " +
                          std::to_string(values.size()) + advice);
   if (has_ao != !values.ao.empty())
-    throw InputError(path, "", refused + (has_ao ? ": it has AO, this bake has none" : ": this bake has AO, it has none") + advice);
+    throw InputError(path, "",
+                     refused + (has_ao ? ": it has AO, this bake has none" : ": this bake has AO, it has none") +
+                         advice);
   if (chunk_size != checkpoint.chunk_size || chunks != checkpoint.done.size())
     throw InputError(path, "",
-                     refused + ": it is in chunks of " + std::to_string(chunk_size) + " elements, this bake in chunks of " +
-                         std::to_string(checkpoint.chunk_size) + advice);
+                     refused + ": it is in chunks of " + std::to_string(chunk_size) +
+                         " elements, this bake in chunks of " + std::to_string(checkpoint.chunk_size) + advice);
   std::vector<uint8_t> done(chunks);
   r.read(done.data(), done.size());
   for (size_t c = 0; c < chunks; ++c) {

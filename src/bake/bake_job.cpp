@@ -28,9 +28,12 @@ using Clock = std::chrono::steady_clock;
 // flag (acquire) reads values no thread is writing.
 class CheckpointSaver {
  public:
-  CheckpointSaver(const std::string& path, const BakeCheckpoint& base, const std::vector<std::atomic<uint8_t>>& finished,
-                  const BakeValues& values, double interval)
-      : path_(path), base_(base), finished_(finished), values_(values),
+  CheckpointSaver(const std::string& path, const BakeCheckpoint& base,
+                  const std::vector<std::atomic<uint8_t>>& finished, const BakeValues& values, double interval)
+      : path_(path),
+        base_(base),
+        finished_(finished),
+        values_(values),
         interval_(std::chrono::duration_cast<Clock::duration>(
             std::chrono::duration<double>(std::max(interval, kMinCheckpointInterval)))) {
     saved_count_ = size_t(std::count(base.done.begin(), base.done.end(), uint8_t(1)));  // what the file holds
@@ -141,7 +144,8 @@ BakeRunStats run_bake(const Baker& baker, BakeValues& values, const BakeJobOptio
   const std::atomic<bool>* cancel = progress ? &progress->cancel : &never;
   std::unique_ptr<CheckpointSaver> saver;
   if (!options.checkpoint.empty())
-    saver = std::make_unique<CheckpointSaver>(options.checkpoint, checkpoint, finished, values, options.checkpoint_interval);
+    saver = std::make_unique<CheckpointSaver>(options.checkpoint, checkpoint, finished, values,
+                                              options.checkpoint_interval);
   tbb::task_arena arena(options.threads > 0 ? static_cast<int>(options.threads) : tbb::task_arena::automatic);
   arena.execute([&] {
     // One chunk per task, in element order as far as the scheduler allows.

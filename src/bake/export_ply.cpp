@@ -33,7 +33,8 @@ void write_bake_ply(const std::string& path, const std::vector<BakedMesh>& meshe
                     std::to_string(vertices) + "\n";
   for (const char* p : {"x", "y", "z", "nx", "ny", "nz"}) out += std::string("property float ") + p + "\n";
   out += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
-  for (const char* p : {"obscurance_r", "obscurance_g", "obscurance_b"}) out += std::string("property float ") + p + "\n";
+  for (const char* p : {"obscurance_r", "obscurance_g", "obscurance_b"})
+    out += std::string("property float ") + p + "\n";
   if (ao) out += "property float ao\n";
   out += "element face " + std::to_string(faces) + "\nproperty list uchar uint vertex_indices\nend_header\n";
   for (const BakedMesh& m : meshes) {

@@ -372,8 +372,10 @@ class SceneReader {
     if (m.inner_dmax > 0 && m.translucent == 0)
       fail(child(path, "inner_dmax"), "inner obscurances need a translucent fraction > 0");
     if (m.translucency && m.inner_dmax > 0)
-      fail(child(path, "translucency"), "translucency is the thin-card (leaf) model; a material with inner_dmax uses inner obscurances");
-    if (find(j, "alpha_mode") && !m.alpha_texture) fail(child(path, "alpha_mode"), "alpha_mode needs an 'alpha' texture");
+      fail(child(path, "translucency"),
+           "translucency is the thin-card (leaf) model; a material with inner_dmax uses inner obscurances");
+    if (find(j, "alpha_mode") && !m.alpha_texture)
+      fail(child(path, "alpha_mode"), "alpha_mode needs an 'alpha' texture");
     if (find(j, "alpha_cutoff")) {
       if (!m.alpha_texture) fail(child(path, "alpha_cutoff"), "alpha_cutoff needs an 'alpha' texture");
       if (m.alpha_mode == Material::AlphaMode::kBlend)
@@ -627,7 +629,8 @@ std::span<const SceneReader::MaterialField> SceneReader::material_fields() {
        [](const Material& m) { return m.alpha_texture.get(); }},
       {"alpha_mode", &SceneReader::read_alpha_mode,
        [](const Material& m) { return json(m.alpha_mode == Material::AlphaMode::kBlend ? "blend" : "mask"); }, nullptr},
-      {"alpha_cutoff", &SceneReader::read_alpha_cutoff, [](const Material& m) { return json(m.alpha_cutoff); }, nullptr},
+      {"alpha_cutoff", &SceneReader::read_alpha_cutoff, [](const Material& m) { return json(m.alpha_cutoff); },
+       nullptr},
       // Set by mesh importers only (glTF's base colour alpha).
       {"alpha_factor", nullptr, [](const Material& m) { return json(m.alpha_factor); }, nullptr},
   };

@@ -1,5 +1,7 @@
 // Checkpoint fingerprints: a resumed bake must refuse a checkpoint made for a scene or settings
 // that give other values, whatever was edited, and say what changed.
+#include "bake/bake_checkpoint.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -7,7 +9,6 @@
 #include <fstream>
 #include <string>
 
-#include "bake/bake_checkpoint.h"
 #include "bake/bake_elements.h"
 #include "core/error.h"
 #include "image/image.h"
@@ -86,14 +87,15 @@ TEST_F(Fingerprint, EveryMaterialFieldCountsAndIsNamed) {
     const BakeFingerprint edited = fingerprint(scene(e.glass));
     EXPECT_NE(base.digest(), edited.digest()) << e.key;
     const std::string what = fingerprint_differences(base.parts, edited.parts);
-    EXPECT_NE(what.find("material 'glass' field '" + std::string(e.key) + "'"), std::string::npos) << e.key << ": " << what;
+    EXPECT_NE(what.find("material 'glass' field '" + std::string(e.key) + "'"), std::string::npos)
+        << e.key << ": " << what;
   }
 
   // Fields that need others: inner obscurances and the leaf translucency of a translucent glass.
   const std::string translucent = R"({"color": [0.9, 0.9, 0.9], "translucent": 1, "diffuse": 0)";
   const BakeFingerprint leaf = fingerprint(scene(translucent + "}"));
-  for (const auto& [key, extra] : {std::pair{"inner_dmax", R"(, "inner_dmax": 0.1})"},
-                                   std::pair{"translucency", R"(, "translucency": 0.5})"}}) {
+  for (const auto& [key, extra] :
+       {std::pair{"inner_dmax", R"(, "inner_dmax": 0.1})"}, std::pair{"translucency", R"(, "translucency": 0.5})"}}) {
     const std::string what = fingerprint_differences(leaf.parts, fingerprint(scene(translucent + extra)).parts);
     EXPECT_EQ(what, "material 'glass' field '" + std::string(key) + "' differs");
   }
@@ -127,8 +129,9 @@ TEST_F(Fingerprint, SettingsGeometryAndLightsAreNamed) {
   const BakeFingerprint base = fingerprint(scene(glass));
   EXPECT_EQ(fingerprint_differences(base.parts, fingerprint(scene(glass), {{"bake", {{"rays", 128}}}}).parts),
             "setting 'bake.rays' differs");
-  EXPECT_EQ(fingerprint_differences(base.parts, fingerprint(scene(glass), {{"bake", {{"rays", 64}, {"ao", true}}}}).parts),
-            "setting 'bake.ao' is new");
+  EXPECT_EQ(
+      fingerprint_differences(base.parts, fingerprint(scene(glass), {{"bake", {{"rays", 64}, {"ao", true}}}}).parts),
+      "setting 'bake.ao' is new");
   // A transform moves the floor: its geometry, and so its bake elements, differ.
   const std::string moved =
       fingerprint_differences(base.parts, fingerprint(scene(glass, R"({"translate": [0, 0.01, 0]})")).parts);
@@ -167,8 +170,9 @@ TEST_F(Fingerprint, ResumeAfterAnEditIsRefusedNamingIt) {
     FAIL() << "a checkpoint of another scene was accepted";
   } catch (const InputError& e) {
     const std::string message = e.what();
-    EXPECT_NE(message.find("material 'glass' field 'transparent' differs; material 'glass' field 'translucent' differs"),
-              std::string::npos)
+    EXPECT_NE(
+        message.find("material 'glass' field 'transparent' differs; material 'glass' field 'translucent' differs"),
+        std::string::npos)
         << message;
     EXPECT_NE(message.find(path), std::string::npos) << message;
   }

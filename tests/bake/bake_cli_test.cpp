@@ -378,10 +378,13 @@ TEST_F(BakeCli, GlbJoinsColourAndAlphaTexturesAndKeepsBlend) {
   const std::vector<uint8_t> png = obscura::encode_texture_png(alpha, "alpha.png");
   std::ofstream(path("alpha.png"), std::ios::binary).write(reinterpret_cast<const char*>(png.data()), png.size());
   std::ofstream(path("s.json")) << R"({"version": 1,
-    "materials": {"veil": {"color": [0.9, 0.9, 0.9], "texture": "colour.png", "alpha": "alpha.png", "alpha_mode": "blend"},
+    "materials": {"veil": {"color": [0.9, 0.9, 0.9], "texture": "colour.png", "alpha": "alpha.png",
+                           "alpha_mode": "blend"},
                   "ground": {}},
-    "objects": [{"name": "ground", "quad": {"corner": [-1, 0, 1], "edge_u": [2, 0, 0], "edge_v": [0, 0, -2]}, "material": "ground"},
-                {"name": "veil", "quad": {"corner": [-0.5, 0.3, 0.5], "edge_u": [1, 0, 0], "edge_v": [0, 0, -1]}, "material": "veil"}],
+    "objects": [{"name": "ground", "quad": {"corner": [-1, 0, 1], "edge_u": [2, 0, 0], "edge_v": [0, 0, -2]},
+                 "material": "ground"},
+                {"name": "veil", "quad": {"corner": [-0.5, 0.3, 0.5], "edge_u": [1, 0, 0], "edge_v": [0, 0, -1]},
+                 "material": "veil"}],
     "lights": [{"type": "directional", "direction": [0, -1, 0], "irradiance": [1, 1, 1]}]})";
   const auto r = run_obscura("bake " + path("s.json") + " --rays 8 -o " + path("s.glb"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
