@@ -35,7 +35,7 @@ class CheckpointSaver {
         finished_(finished),
         values_(values),
         interval_(std::chrono::duration_cast<Clock::duration>(
-            std::chrono::duration<double>(std::max(interval, kMinCheckpointInterval)))) {
+            std::chrono::duration<double>(interval >= kMinCheckpointInterval ? interval : kMinCheckpointInterval))) {
     saved_count_ = size_t(std::count(base.done.begin(), base.done.end(), uint8_t(1)));  // what the file holds
     thread_ = std::thread([this] { run(); });
   }

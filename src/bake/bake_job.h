@@ -16,7 +16,7 @@ struct BakeJobOptions {
   uint32_t threads = 0;              // 0: all cores
   std::string checkpoint;            // empty: no checkpoints
   bool resume = false;               // continue from `checkpoint` when the file exists
-  double checkpoint_interval = 30;   // seconds between saves (at least kMinCheckpointInterval)
+  double checkpoint_interval = 30;   // seconds between saves (less, or NaN: kMinCheckpointInterval)
   BakeFingerprint fingerprint;       // bake_fingerprint() of the scene and settings
   uint32_t chunk_size = 0;           // elements per unit of work and of checkpointing; 0: chunk_size_for()
 };
