@@ -18,9 +18,11 @@ const std::vector<BakedMesh>& BakeOutput::meshes() const {
 namespace {
 
 void write_glb(const std::string& path, const BakeOutput& b) {
+  const BakeNormalisation normalisation{b.obscurance.color_bleeding, b.ambient.average_reflectivity,
+                                        b.ambient.ambient_intensity};
   std::optional<GlbLightmap> maps;
-  if (b.lightmap) maps = glb_lightmap(*b.lightmap, b.obscurance.color_bleeding, b.ambient.average_reflectivity, path);
-  write_bake_glb(path, b.scene, b.meshes(), maps ? &*maps : nullptr);
+  if (b.lightmap) maps = glb_lightmap(*b.lightmap, normalisation, path);
+  write_bake_glb(path, b.scene, b.meshes(), maps ? &*maps : nullptr, normalisation);
 }
 
 void write_ply(const std::string& path, const BakeOutput& b) { write_bake_ply(path, b.meshes()); }

@@ -62,7 +62,7 @@ BakeResult bake_scene(const RayScene& scene, const BakeRequest& request, BakeEle
   } else {
     BakeJobOptions job = request.job;
     job.threads = request.render.threads;
-    job.fingerprint = bake_fingerprint(scene.scene(), result.settings, elements.elements.size());
+    job.fingerprint = bake_fingerprint(scene.scene(), result.settings, elements);
     result.stats = run_bake(baker, result.values, job, progress);
   }
 
