@@ -178,8 +178,11 @@ inline void settings(const uint8_t* data, size_t size) {
 struct CheckpointBake {
   BakeCheckpoint checkpoint;
   BakeValues values;
-  CheckpointBake(size_t elements, uint32_t chunk_size, bool ao, uint64_t fingerprint) {
-    checkpoint.fingerprint = fingerprint;
+  CheckpointBake(size_t elements, uint32_t chunk_size, bool ao, uint8_t fingerprint) {
+    // One to three named parts, as bake_fingerprint makes them; the byte picks their count and digests.
+    for (int i = 0; i <= fingerprint % 3; ++i)
+      checkpoint.parts.push_back({"part " + std::to_string(i), uint64_t(fingerprint) * 31 + uint64_t(i)});
+    checkpoint.fingerprint = BakeFingerprint{checkpoint.parts}.digest();
     checkpoint.chunk_size = chunk_size;
     checkpoint.done.assign((elements + chunk_size - 1) / chunk_size, 0);
     values.resize(elements, ao);
@@ -246,13 +249,18 @@ inline void checkpoint(const uint8_t* data, size_t size) {
   };
   sentinel(loaded.values);
   bool refused = false;
+  std::string why;
   try {
     load_checkpoint(path, loaded.checkpoint, loaded.values);
-  } catch (const InputError&) {
+  } catch (const InputError& e) {
     refused = true;
+    why = e.what();
   }
   if (changed != 0 || damage != 0) {
     if (!refused) property_failed(changed ? "a checkpoint of another bake was accepted" : "a damaged checkpoint was accepted");
+    // The fingerprint is compared first: its refusal must name a part that differs.
+    if ((changed & 8) && damage == 0 && why.find("part ") == std::string::npos)
+      property_failed("a refused fingerprint does not name what changed");
     return;
   }
   if (refused) property_failed("a checkpoint did not load back");

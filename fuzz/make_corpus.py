@@ -229,5 +229,5 @@ put("checkpoint", "other_bake.bin", b"s" + bytes([10, 3, 1, 9, 0b0110, 0, 0, 0, 
 put("checkpoint", "flipped.bin", b"s" + bytes([10, 3, 1, 9, 0, 1, 40, 0, 0x10]) + bytes([0b1011]) + bytes(range(200)))
 put("checkpoint", "truncated.bin", b"s" + bytes([10, 3, 0, 9, 0, 2, 60, 0, 0]) + bytes([0b1111]) + bytes(range(200)))
 put("checkpoint", "appended.bin", b"s" + bytes([5, 5, 0, 9, 0, 3, 0, 0, 7]) + bytes([1]) + bytes(range(100)))
-put("checkpoint", "raw_magic.bin", b"r" + bytes([10, 3, 1, 9, 0, 0, 0, 0, 0]) + b"obscura-bake-1\n\0" + bytes(64))
+put("checkpoint", "raw_magic.bin", b"r" + bytes([10, 3, 1, 9, 0, 0, 0, 0, 0]) + b"obscura-bake-2\n\0" + bytes(64))
 put("checkpoint", "raw_garbage.bin", b"r" + bytes([0, 1, 0, 0, 0, 0, 0, 0, 0]) + b"not a checkpoint")
