@@ -13,6 +13,9 @@ option(OBSCURA_BUILD_BENCH "Build the benchmarks" ON)
 # Math functions never report through errno here; without this, GCC keeps a branch per sqrt and
 # cannot vectorise the direction loops. (Not -ffast-math: results are unchanged.)
 add_compile_options(-fno-math-errno)
+# No fused multiply-adds formed behind our back: the hot loops compiled for AVX2 / AVX-512 too
+# (target_clones) must compute the same bits as the baseline, so results never depend on the CPU.
+add_compile_options(-ffp-contract=off)
 
 if(OBSCURA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

@@ -1,4 +1,5 @@
 list(APPEND OBSCURA_SOURCES
+  src/sampling/cosine_directions.cpp
   src/sampling/distribution.cpp
   src/sampling/halton_sampler.cpp
   src/sampling/permutation.cpp
