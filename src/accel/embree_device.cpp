@@ -4,8 +4,9 @@
 
 namespace obscura {
 
-EmbreeDevice::EmbreeDevice(unsigned threads) {
-  const std::string config = threads > 0 ? "threads=" + std::to_string(threads) : "";
+EmbreeDevice::EmbreeDevice(unsigned threads, const std::string& isa) {
+  std::string config = threads > 0 ? "threads=" + std::to_string(threads) : "";
+  if (!isa.empty()) config += (config.empty() ? "max_isa=" : ",max_isa=") + isa;
   device_ = rtcNewDevice(config.c_str());
   if (!device_) throw SystemError("cannot create the Embree device (error " + std::to_string(rtcGetDeviceError(nullptr)) + ")");
   rtcSetDeviceErrorFunction(device_, &EmbreeDevice::on_error, this);

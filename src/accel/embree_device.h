@@ -11,8 +11,10 @@ namespace obscura {
 
 class EmbreeDevice {
  public:
-  // `threads` = 0 lets Embree use every core for builds.
-  explicit EmbreeDevice(unsigned threads = 0);
+  // `threads` = 0 lets Embree use every core for builds. `isa` (Embree's names: "sse4.2", "avx2",
+  // "avx512"; empty: the best the CPU has) caps the instruction set, so tests and benchmarks can run
+  // the code paths of smaller CPUs.
+  explicit EmbreeDevice(unsigned threads = 0, const std::string& isa = "");
   ~EmbreeDevice();
   EmbreeDevice(const EmbreeDevice&) = delete;
   EmbreeDevice& operator=(const EmbreeDevice&) = delete;

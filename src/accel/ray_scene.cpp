@@ -125,16 +125,17 @@ RayScene::RayScene(const EmbreeDevice& device, const Scene& scene) : scene_(scen
   rtcCommitScene(handle_);
   device.check("building the ray-tracing scene");
   packet_streams_ = scene.triangle_count() <= kPacketStreamTriangles;
+  native_packets16_ = rtcGetDeviceProperty(device.handle(), RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED) != 0;
   build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 RayScene::~RayScene() { rtcReleaseScene(handle_); }
 
-void RayScene::intersect(RayStream& stream) const {
+void RayScene::intersect(RayStream& stream, bool coherent) const {
   if (stream.rays_.empty()) return;
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
-  if (!packet_streams_) {
+  if (!packet_streams_ && !coherent) {
     for (RTCRayHit& rh : stream.rays_) rtcIntersect1(handle_, &context, &rh);
     return;
   }
@@ -154,6 +155,26 @@ void RayScene::occluded(RayStream& stream) const {
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   rtcOccluded1M(handle_, &context, &stream.rays_.data()->ray, static_cast<unsigned>(stream.rays_.size()),
                 sizeof(RTCRayHit));
+}
+
+void RayScene::occluded(OcclusionStream& stream) const {
+  stream.close_packets();
+  const uint32_t packets = stream.packet_count_;
+  if (packets == 0) return;
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  if (!native_packets16_) {  // Embree splits the packets into what the CPU has
+    for (uint32_t p = 0; p < packets; ++p)  // lanes past the fill: inactive (tnear 0 > tfar)
+      for (uint32_t i = stream.fill_[p]; i < OcclusionStream::kWidth; ++i) stream.packets_[p].tfar[i] = -1.0f;
+    rtcOccludedNM(handle_, &context, reinterpret_cast<RTCRayN*>(stream.packets_.data()), OcclusionStream::kWidth,
+                  packets, sizeof(RTCRay16));
+    return;
+  }
+  alignas(64) int valid[OcclusionStream::kWidth];
+  for (uint32_t p = 0; p < packets; ++p) {
+    for (uint32_t i = 0; i < OcclusionStream::kWidth; ++i) valid[i] = i < stream.fill_[p] ? -1 : 0;
+    rtcOccluded16(valid, handle_, &context, &stream.packets_[p]);
+  }
 }
 
 SurfacePoint RayScene::surface(const Ray& ray, const Hit& hit) const {

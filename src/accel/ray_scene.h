@@ -45,17 +45,26 @@ class RayScene {
   // Thread-safe (distinct streams). Tiny scenes go to Embree's packet streams (rtcIntersect1M),
   // others ray by ray in one tight loop: bench/ray_probe.cpp measured streams 7 % faster than
   // single rays on the 32-triangle Cornell box and 19-23 % slower at 740, 17k and 167k-1M
-  // triangles. Single rays answer exactly as intersect(ray); streams can differ in the last bits
-  // of t and, rarely, for a ray starting within float precision of another surface, on the hit.
-  void intersect(RayStream& stream) const;
+  // triangles, for obscurance rays. Coherent rays (`coherent`: the camera samples of a pixel,
+  // pushed together) go to Embree's coherent packet streams on every scene: 3.5x single rays
+  // (bench/ao_probe.cpp). Single rays answer exactly as intersect(ray); streams can differ in the
+  // last bits of t and, rarely, for a ray starting within float precision of another surface, on
+  // the hit.
+  void intersect(RayStream& stream, bool coherent = false) const;
   void occluded(RayStream& stream) const;
   static constexpr size_t kPacketStreamTriangles = 256;
+  // Any hit for every ray of `stream`, read back with stream.for_each(). Thread-safe (distinct
+  // streams). Embree's rtcOccluded16 where the CPU has 16-wide packets, else its packet stream.
+  void occluded(OcclusionStream& stream) const;
 
   SurfacePoint surface(const Ray& ray, const Hit& hit) const;
   const Scene& scene() const { return scene_; }
   const Material& material(uint32_t index) const { return scene_.materials[index]; }
   Bounds3 bounds() const { return bounds_; }
   double build_seconds() const { return build_seconds_; }
+  // The Embree scene itself, for tools that time Embree alone on the very BVH obscura traces
+  // (bench/ao_probe.cpp).
+  RTCScene embree_scene() const { return handle_; }
 
  private:
   const Scene& scene_;
@@ -63,6 +72,7 @@ class RayScene {
   Bounds3 bounds_;
   double build_seconds_ = 0;
   bool packet_streams_ = false;  // see intersect(RayStream&)
+  bool native_packets16_ = false;  // rtcOccluded16 runs natively (AVX-512)
   std::vector<detail::AlphaCut> alpha_cuts_;  // one per alpha-cut object
 };
 

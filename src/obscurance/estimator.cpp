@@ -7,6 +7,7 @@
 #include "core/frame.h"
 #include "core/no_init.h"
 #include "geometry/dielectric.h"
+#include "sampling/cosine_directions.h"
 #include "sampling/warp.h"
 
 namespace obscura {
@@ -213,36 +214,51 @@ void ObscuranceEstimator::estimate_many(const ObscuranceQuery* queries, size_t c
   constexpr size_t kStreamRays = 1024;
   s.u.resize(n);
   s.directions.resize(n);
+  if (step) s.dx.resize(n), s.dy.resize(n), s.dz.resize(n);
   for (size_t q0 = 0; q0 < count;) {
-    // Generate the rays of as many points as fit (at least one), in sample order per point.
+    // Generate the rays of as many points as fit (at least one), in sample order per point. Step
+    // rho asks only whether anything is hit: its rays go to an occlusion stream (Embree's ray
+    // packets), tagged with their index here.
     s.stream.clear();
+    s.occlusion.clear();
     s.sample.clear();
     s.first_ray.clear();
     s.traced.clear();
+    uint32_t rays = 0;
     size_t q1 = q0;
-    for (; q1 < count && (q1 == q0 || s.stream.size() + n <= kStreamRays); ++q1) {
+    for (; q1 < count && (q1 == q0 || rays + n <= kStreamRays); ++q1) {
       const ObscuranceQuery& q = queries[q1];
       const Frame frame(q.ns);
       sampler_.get_2d_unordered_set(q.element, dimension, s.u.data());
-      hemisphere_directions(frame, s.u.data(), n, s.directions.data());
       const Vec3 origin = offset_origin(q.p, q.ng);
-      s.first_ray.push_back(static_cast<uint32_t>(s.stream.size()));
+      s.first_ray.push_back(rays);
+      if (step) {
+        // The same directions as hemisphere_directions', one coordinate per array (faster).
+        cosine_directions(frame, s.u.data(), n, s.dx.data(), s.dy.data(), s.dz.data());
+        for (uint32_t k = 0; k < n; ++k) {
+          const Vec3 dir(s.dx[k], s.dy[k], s.dz[k]);
+          if (dot(dir, q.ng) > 0) s.occlusion.push(Ray{origin, dir, dmax_}, rays++);  // else blocked by itself: 0
+        }
+        s.traced.push_back(rays - s.first_ray.back());
+        continue;
+      }
+      hemisphere_directions(frame, s.u.data(), n, s.directions.data());
       for (uint32_t k = 0; k < n; ++k) {
         if (!(dot(s.directions[k], q.ng) > 0)) continue;  // blocked by the surface itself: adds 0
         s.stream.push(Ray{origin, s.directions[k], dmax_});
+        ++rays;
         if (any_special_) s.sample.push_back(k);  // only `follow` needs the sample index
       }
-      s.traced.push_back(static_cast<uint32_t>(s.stream.size()) - s.first_ray.back());
+      s.traced.push_back(rays - s.first_ray.back());
     }
-    s.first_ray.push_back(static_cast<uint32_t>(s.stream.size()));
-    const size_t rays = s.stream.size();
+    s.first_ray.push_back(rays);
     s.outcome.resize(rays);
     s.distance.resize(rays);
     s.rho.resize(rays);
     s.reflectivity.resize(rays);
     if (step) {
-      scene_.occluded(s.stream);
-      for (size_t j = 0; j < rays; ++j) s.outcome[j] = s.stream.occluded(j) ? kBlocked : kOpen;
+      scene_.occluded(s.occlusion);
+      s.occlusion.for_each([&](uint32_t j, bool occluded) { s.outcome[j] = occluded ? kBlocked : kOpen; });
     } else {
       scene_.intersect(s.stream);
       if (!any_special_) {

@@ -36,8 +36,10 @@ struct ObscuranceQuery {
 // warm. Its contents are the estimator's business.
 struct ObscuranceScratch {
   RayStream stream;
+  OcclusionStream occlusion;  // step rho
   std::vector<Vec2> u;
   std::vector<Vec3> directions;
+  std::vector<float> dx, dy, dz;  // step rho's directions, one coordinate per array
   std::vector<uint32_t> sample;  // per ray: its index in its point's sample set
   std::vector<float> distance, rho;
   std::vector<Rgb> reflectivity;

@@ -3,7 +3,9 @@
 // material (mirrors, glass, mixed), and ray counts below, at and above what one stream holds.
 // Scenes above RayScene::kPacketStreamTriangles trace the stream ray by ray: bit for bit equal.
 // Tiny ones use Embree's packet streams, whose triangle tests may place a hit a float ULP or two
-// from the single-ray one, so W may differ by a few ULPs (kUlps below); any logic difference
+// from the single-ray one, so W may differ by a few ULPs (kUlps below). Step rho's any-hit
+// queries go to Embree's ray packets on every scene, whose answers are those of single rays (a
+// ray answered otherwise would move W by a whole ray's share, 1 / rays). Any logic difference
 // (another sample, a lost ray, a wrong weight) moves W by orders of magnitude more. Ray counts
 // must match exactly, and a second call must reproduce the first bit for bit.
 #include <gtest/gtest.h>
@@ -16,6 +18,8 @@
 
 #include "accel/embree_device.h"
 #include "accel/ray_scene.h"
+#include "accel/ray_stream.h"
+#include "geometry/primitives.h"
 #include "obscurance/estimator.h"
 #include "sampling/hash.h"
 #include "sampling/sampler.h"
@@ -110,6 +114,10 @@ std::vector<Case> cases() {
   // 300 rays: three points per stream; 2000: one point over the stream's capacity.
   out.push_back({"builtin:cornell-box", "sobol", "sqrt", true, 300});
   out.push_back({"builtin:cornell-box", "random", "step", false, 2000});
+  // Step rho on a diffuse scene above kPacketStreamTriangles: its rays go to Embree's ray
+  // packets (OcclusionStream), which must answer as single rays do, bit for bit.
+  out.push_back({"builtin:kitchen-vase", "halton", "step", false, 16});
+  out.push_back({"builtin:kitchen-vase", "sobol", "step", true, 5});
   // Mirrors, glass, wax and mixed lobes: rays followed past non-diffuse hits.
   for (const char* scene : {"builtin:kitchen-vase-mirror", "builtin:kitchen-vase-glass", "builtin:kitchen-vase-mixed"})
     for (const char* rho : {"sqrt", "step"}) out.push_back({scene, "halton", rho, true, 8});
@@ -156,6 +164,80 @@ TEST(RayStream, AnswersAsSingleRays) {
   }
   EXPECT_GT(hits, 50u);
   EXPECT_LT(hits, rays.size() - 50);
+}
+
+// OcclusionStream (Embree's 16-wide ray packets, rays grouped by octant as pushed) answers every
+// ray as RayScene::occluded(ray) does, once per ray with the ray's own tag, on devices with native
+// 16-wide packets and, through Embree's packet streams, on those without (an AVX2 device).
+TEST(OcclusionStream, AnswersAsSingleRays) {
+  const Scene scene = load_scene("builtin:kitchen-vase");
+  for (const char* isa : {"", "avx2"}) {
+    EmbreeDevice device(1, isa);
+    const RayScene rs(device, scene);
+    const Vec3 centre = rs.bounds().center();
+    const float reach = 0.6f * length(rs.bounds().diagonal());
+    OcclusionStream stream;
+    std::vector<Ray> rays;
+    for (int pass = 0; pass < 2; ++pass) {  // the second pass reuses the warm stream
+      stream.clear();
+      rays.clear();
+      for (uint64_t i = 0; i < 3000 + 17 * pass; ++i) {
+        const Vec2 u{hash_to_float(hash_combine(i, 5 + pass)), hash_to_float(hash_combine(i, 6))};
+        // Lengths from 0 to past the walls, so both answers occur.
+        rays.push_back(Ray{centre, uniform_sphere(u), reach * hash_to_float(hash_combine(i, 7))});
+        stream.push(rays.back(), static_cast<uint32_t>(1000 + i));
+      }
+      ASSERT_EQ(stream.size(), rays.size());
+      rs.occluded(stream);
+      std::vector<int> seen(rays.size(), 0);
+      size_t blocked = 0, differing = 0;
+      stream.for_each([&](uint32_t tag, bool occluded) {
+        ASSERT_GE(tag, 1000u);
+        const size_t i = tag - 1000;
+        ASSERT_LT(i, rays.size());
+        ++seen[i];
+        differing += occluded != rs.occluded(rays[i]);
+        blocked += occluded;
+      });
+      EXPECT_EQ(differing, 0u) << "isa '" << isa << "'";
+      for (size_t i = 0; i < rays.size(); ++i) ASSERT_EQ(seen[i], 1) << "ray " << i << ", isa '" << isa << "'";
+      EXPECT_GT(blocked, rays.size() / 10);
+      EXPECT_LT(blocked, rays.size() - rays.size() / 10);
+    }
+  }
+}
+
+// Blended (stochastic) coverage decides per ray in the filter function, which sees the rays of a
+// packet: a packet's rays must decide as the same rays traced one by one.
+TEST(OcclusionStream, BlendedCoverageDecidesAsSingleRays) {
+  Scene scene;
+  scene.source = "test:blended-card";
+  Material card;
+  card.name = "card";
+  card.alpha_mode = Material::AlphaMode::kBlend;
+  card.alpha_factor = 0.5f;
+  scene.objects.push_back({"card", make_quad({-1, 0.3f, -1}, {2, 0, 0}, {0, 0, 2}), scene.add_material(card)});
+  ASSERT_TRUE(scene.materials[0].is_alpha_cut());
+  EmbreeDevice device(1);
+  const RayScene rs(device, scene);
+  OcclusionStream stream;
+  std::vector<Ray> rays;
+  for (uint32_t i = 0; i < 4000; ++i) {
+    const Vec2 u{hash_to_float(hash_combine(i, 8)), hash_to_float(hash_combine(i, 9))};
+    const Vec3 d = uniform_sphere(u);
+    rays.push_back(Ray{{0.001f * (i % 50), 0, 0.001f * (i / 50)}, {d.x, std::fabs(d.y) + 0.5f, d.z}, 2.0f});
+    rays.back().direction = normalize(rays.back().direction);
+    stream.push(rays.back(), i);
+  }
+  rs.occluded(stream);
+  size_t stopped = 0, differing = 0;
+  stream.for_each([&](uint32_t i, bool occluded) {
+    differing += occluded != rs.occluded(rays[i]);
+    stopped += occluded;
+  });
+  EXPECT_EQ(differing, 0u);
+  // The stopped share is binomial(n, 0.5): the filter ran for the packets.
+  EXPECT_NEAR(double(stopped) / rays.size(), 0.5, 4.5 * std::sqrt(0.25 / rays.size()));
 }
 
 }  // namespace
