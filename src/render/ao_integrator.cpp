@@ -1,8 +1,11 @@
 #include "render/ao_integrator.h"
 
+#include <vector>
+
+#include "accel/ray_stream.h"
 #include "core/frame.h"
 #include "sampling/hash.h"
-#include "sampling/warp.h"
+#include "sampling/cosine_directions.h"
 
 namespace obscura {
 
@@ -12,22 +15,54 @@ AoIntegrator::AoIntegrator(const IntegratorInputs& inputs)
       max_distance_(inputs.render.ao_distance > 0 ? inputs.render.ao_distance : inputs.dmax) {}
 
 void AoIntegrator::trace(const Ray& camera_ray, uint64_t pixel, uint32_t sample, Rgb* aovs, RayCounts& counts) const {
-  ++counts.camera;
-  Hit hit;
-  if (!in_.scene.intersect(camera_ray, &hit)) return;
-  // surface() already turns both normals towards the viewer, as pbrt's FaceForward does.
-  const SurfacePoint sp = in_.scene.surface(camera_ray, hit);
-  const Frame frame(sp.shading_normal);
-  const uint64_t element = hash_combine(pixel, sample);
+  const CameraSample cs{camera_ray, pixel, sample};
+  trace_many(&cs, 1, aovs, counts);
+}
+
+void AoIntegrator::trace_many(const CameraSample* samples, size_t count, Rgb* aovs, RayCounts& counts) const {
+  // One per thread, kept warm: a batch allocates nothing once its vectors have grown.
+  struct Scratch {
+    RayStream camera;
+    OcclusionStream ao;
+    std::vector<Vec2> u;
+    std::vector<float> dx, dy, dz;
+    std::vector<uint32_t> open;  // per sample: its unoccluded AO rays
+  };
+  thread_local Scratch s;
+  const RayScene& scene = in_.scene;
+  s.camera.clear();
+  for (size_t i = 0; i < count; ++i) s.camera.push(samples[i].ray);
+  scene.intersect(s.camera, /*coherent=*/true);
+  counts.camera += count;
+
   const uint32_t n = sampler_->count();
-  uint32_t open = 0;
-  for (uint32_t i = 0; i < n; ++i) {
-    const Vec3 dir = frame.to_world(cosine_hemisphere(sampler_->get_2d(element, i, Dim::Obscurance)));
-    // With cosine sampling pbrt's weight cos / (pi pdf) is exactly 1 per unoccluded ray.
-    ++counts.obscurance;
-    if (!in_.scene.occluded(spawn_ray(sp.position, sp.geometric_normal, dir, max_distance_))) ++open;
+  s.u.resize(n);
+  s.dx.resize(n), s.dy.resize(n), s.dz.resize(n);
+  OcclusionStream& ao = s.ao;
+  ao.clear();
+  for (size_t i = 0; i < count; ++i) {
+    Hit hit;
+    if (!s.camera.hit(i, &hit)) continue;
+    // surface() already turns both normals towards the viewer, as pbrt's FaceForward does.
+    const SurfacePoint sp = scene.surface(samples[i].ray, hit);
+    // AO counts open rays: their order is free, so the sampler may skip its index permutation.
+    sampler_->get_2d_unordered_set(hash_combine(samples[i].pixel, samples[i].sample), Dim::Obscurance, s.u.data());
+    cosine_directions(Frame(sp.shading_normal), s.u.data(), n, s.dx.data(), s.dy.data(), s.dz.data());
+    // spawn_ray's two origins, off the side of the geometric normal each direction leaves by.
+    const Vec3 ng = sp.geometric_normal;
+    const Vec3 above = offset_origin(sp.position, ng), below = offset_origin(sp.position, -ng);
+    for (uint32_t k = 0; k < n; ++k) {
+      const Vec3 dir(s.dx[k], s.dy[k], s.dz[k]);
+      ao.push(Ray{dot(ng, dir) >= 0 ? above : below, dir, max_distance_}, static_cast<uint32_t>(i));
+    }
   }
-  aovs[0] += Rgb(static_cast<float>(open) / n);
+  scene.occluded(ao);
+  counts.obscurance += ao.size();
+  s.open.assign(count, 0);
+  ao.for_each([&](uint32_t i, bool occluded) { s.open[i] += !occluded; });
+  // With cosine sampling pbrt's weight cos / (pi pdf) is exactly 1 per unoccluded ray (and a
+  // sample that hits nothing adds 0).
+  for (size_t i = 0; i < count; ++i) aovs[i] += Rgb(static_cast<float>(s.open[i]) / n);
 }
 
 }  // namespace obscura

@@ -174,11 +174,15 @@ RenderResult render_image(const RayScene& scene, const Camera& camera, const Ren
       batch.clear();
       batch_pixel.clear();
     };
+    // A pixel's jitters as one set: the same points as camera_ray's, without redoing the
+    // per-pixel work (keys, permutation) for every sample.
+    std::vector<Vec2> jitter(render.spp);
     for (uint32_t local = 0; local < tile_pixels; ++local) {
       const uint32_t x = x0 + local % tile_width, y = y0 + local / tile_width;
       const uint64_t pixel = uint64_t(y) * render.width + x;
+      pixel_sampler->get_2d_set(pixel, Dim::PixelFilter, jitter.data());
       for (uint32_t s = 0; s < render.spp; ++s) {
-        batch.push_back({camera_ray(pixel, s), pixel, s});
+        batch.push_back({pinhole.generate(x + jitter[s].x, y + jitter[s].y), pixel, s});
         batch_pixel.push_back(local);
         if (batch.size() == kBatchSamples) {
           if (progress && progress->cancel.load(std::memory_order_relaxed)) return;

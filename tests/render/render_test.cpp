@@ -7,7 +7,12 @@
 #include "accel/embree_device.h"
 #include "accel/ray_scene.h"
 #include "core/error.h"
+#include "core/frame.h"
+#include "render/pinhole_camera.h"
 #include "render/render_job.h"
+#include "sampling/hash.h"
+#include "sampling/sampler.h"
+#include "sampling/warp.h"
 #include "geometry/primitives.h"
 #include "scene/scene_loader.h"
 #include "support/analytic_scenes.h"
@@ -172,6 +177,54 @@ TEST(AoIntegrator, MatchesTheClosedFormBetweenParallelPlanes) {
   const auto [mean, error] = mean_and_error(result.image.layers[0], 0);
   EXPECT_NEAR(mean, (h / d) * (h / d), 4.5 * error);
   EXPECT_LT(error, 0.01);
+}
+
+// The ao integrator traces a batch's camera rays as one coherent stream and its AO rays as Embree
+// ray packets (accel/ray_stream.h). Its image must be the one single rays give, recomputed here
+// the plain way: per sample the pixel sampler's jitter, one camera ray, and at its hit every AO
+// ray of the sampler's set traced alone with RayScene::occluded. Packets answer as single rays,
+// so pixels agree exactly; a lost, doubled or misattributed ray, a wrong origin or direction
+// would change most of them (one ray moves a pixel by 1 / (spp x rays)).
+TEST(AoIntegrator, StreamsGiveTheSingleRayImage) {
+  const Scene scene = load_scene("builtin:kitchen-vase");  // thousands of triangles, open and closed views
+  EmbreeDevice device;
+  const RayScene rs(device, scene);
+  RenderSettings r = small("ao", 0);
+  r.ao_distance = 0.5f;
+  ObscuranceSettings obs;
+  obs.rays = 16;
+  const RenderResult result = render_image(rs, *scene.camera, r, obs, nullptr);
+  const auto pixel_sampler = make_sampler(r.sampler, r.spp, r.seed);
+  const auto ao_sampler = make_sampler(r.sampler, obs.rays, mix64(r.seed + 1));
+  const PinholeCamera camera(*scene.camera, r.width, r.height);
+  size_t differing = 0;
+  double sum = 0;
+  for (uint32_t y = 0; y < r.height; ++y)
+    for (uint32_t x = 0; x < r.width; ++x) {
+      const uint64_t pixel = uint64_t(y) * r.width + x;
+      uint32_t open = 0;
+      for (uint32_t s = 0; s < r.spp; ++s) {
+        const Vec2 jitter = pixel_sampler->get_2d(pixel, s, Dim::PixelFilter);
+        const Ray ray = camera.generate(x + jitter.x, y + jitter.y);
+        Hit hit;
+        if (!rs.intersect(ray, &hit)) continue;
+        const SurfacePoint sp = rs.surface(ray, hit);
+        const Frame frame(sp.shading_normal);
+        for (uint32_t k = 0; k < obs.rays; ++k) {
+          const Vec2 u = ao_sampler->get_2d(hash_combine(pixel, s), k, Dim::Obscurance);
+          open += !rs.occluded(spawn_ray(sp.position, sp.geometric_normal, frame.to_world(cosine_hemisphere(u)),
+                                         r.ao_distance));
+        }
+      }
+      // The renderer sums open / rays per sample and divides by spp: equal up to float rounding.
+      const float got = result.image.layers[0].pixels[pixel].r;
+      sum += got;
+      differing += std::fabs(got - float(open) / (r.spp * obs.rays)) > 1e-6f;
+    }
+  EXPECT_EQ(differing, 0u);
+  const double mean = sum / (r.width * r.height);
+  EXPECT_GT(mean, 0.05);  // the view shows both open and occluded surfaces
+  EXPECT_LT(mean, 0.95);
 }
 
 TEST(Render, CancelStopsWithCancelled) {
