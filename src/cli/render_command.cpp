@@ -47,7 +47,9 @@ int run_render(const RenderOptions& o) {
   if (o.integrator) render.integrator = *o.integrator;
   if (o.spp) render.spp = *o.spp;
   if (o.obs_rays) obscurance.rays = *o.obs_rays;
-  else if (render.integrator == "ao" && !loaded.scene.settings.contains("obscurance")) obscurance.rays = 1;
+  else if (render.integrator == "ao" && !(loaded.scene.settings.contains("obscurance") &&
+                                           loaded.scene.settings["obscurance"].contains("rays")))
+    obscurance.rays = 1;  // pbrt's default; a mesh file's own obscurance block holds only its ambient term
   if (o.threads) render.threads = *o.threads;
   if (o.width) render.width = *o.width;
   if (o.height) render.height = *o.height;

@@ -68,6 +68,30 @@ TEST_F(Cli, EveryIntegratorRuns) {
   }
 }
 
+// `--integrator ao` casts 1 AO ray per sample unless --obs-rays (or the scene's own
+// obscurance.rays) says more: also for mesh files, which carry an obscurance block of their own
+// (the fixed ambient intensity), and for scenes whose obscurance block leaves `rays` out.
+TEST_F(Cli, AoCastsOneRayPerSampleUnlessAsked) {
+  // A floor and a slanted card over it, so that AO rays both escape and hit.
+  write("floor.obj", "v -1 0 -1\nv 1 0 -1\nv 1 0 1\nv -1 0 1\nv -1 0.3 0\nv 1 0.3 0\nv 0 0.6 1\n"
+                     "f 1 3 2\nf 1 4 3\nf 5 6 7\n");
+  write("dmax.json", R"({"version": 1, "objects": [{"mesh": "floor.obj"}], "obscurance": {"dmax": 0.5}})");
+  write("rays.json", R"({"version": 1, "objects": [{"mesh": "floor.obj"}], "obscurance": {"rays": 4}})");
+  auto obscurance_rays = [&](const std::string& scene, const std::string& extra) {
+    const Result r = run("render " + path(scene) + " --integrator ao --width 24 --height 16 --spp 2 " + extra +
+                         " -o " + path("ao.png") + " --stats-json " + path("s.json"));
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return nlohmann::json::parse(std::ifstream(path("s.json")))["rays"]["obscurance"].get<uint64_t>();
+  };
+  for (const char* scene : {"floor.obj", "dmax.json"}) {
+    const uint64_t one = obscurance_rays(scene, "--obs-rays 1");
+    ASSERT_GT(one, 0u) << scene;
+    EXPECT_EQ(obscurance_rays(scene, ""), one) << scene << ": the default is 1 AO ray per sample";
+    EXPECT_EQ(obscurance_rays(scene, "--obs-rays 3"), 3 * one) << scene;
+  }
+  EXPECT_EQ(obscurance_rays("rays.json", ""), 4 * obscurance_rays("rays.json", "--obs-rays 1"));
+}
+
 TEST_F(Cli, ProbePrintsTheEstimateAsJson) {
   // The middle of the Cornell box floor, looking up.
   const Result r = run("probe builtin:cornell-box --point 0.278,0,0.28 --normal 0,1,0 --rays 256 --rho step "
