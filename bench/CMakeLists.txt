@@ -1,2 +1,4 @@
 add_executable(obscura_ray_probe ray_probe.cpp)
 target_link_libraries(obscura_ray_probe PRIVATE obscura_lib)
+add_executable(obscura_ao_probe ao_probe.cpp)
+target_link_libraries(obscura_ao_probe PRIVATE obscura_lib)
