@@ -1,7 +1,9 @@
 // Bakes against closed forms (a floor under a parallel plane, the inside of a sphere), and the
 // properties a production baker needs: the same result on any thread count, a resumed bake equal
 // to an uninterrupted one, patches that follow their triangles, clean handling of bad meshes.
-// Tolerances are standard errors as the estimator reports them, as in the estimator's tests.
+// Closed-form tolerances: where every element has the same expected W (the floor), the elements
+// are independent replicas and their spread is the real error whatever the sampler
+// (support/replicas.h); the random sampler's own standard error elsewhere.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -22,24 +24,10 @@
 #include "scene/builtin_scenes.h"
 #include "support/analytic_scenes.h"
 #include "support/closed_forms.h"
+#include "support/replicas.h"
 
 namespace obscura {
 namespace {
-
-// An n x n vertex grid over [-s, s]^2 at y = 0 facing up.
-TriangleMesh floor_grid(int n, float s) {
-  TriangleMesh m;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) m.positions.push_back({-s + 2 * s * j / (n - 1), 0, -s + 2 * s * i / (n - 1)});
-  for (int i = 0; i + 1 < n; ++i) {
-    for (int j = 0; j + 1 < n; ++j) {
-      const uint32_t a = i * n + j, b = a + 1, c = a + n, d = c + 1;
-      // cross(c - a, b - a) = cross(+z, +x) = +y
-      m.indices.insert(m.indices.end(), {a, c, b, b, c, d});
-    }
-  }
-  return m;
-}
 
 struct Baked {
   BakeElements elements;
@@ -64,13 +52,15 @@ Scene floor_under_plane(float h, Rgb plane_r) {
   Scene s = testing::plane_above(h, plane_r);
   Material floor;
   floor.name = "floor";
-  s.objects.push_back({"floor", floor_grid(9, 0.4f), s.add_material(floor)});
+  s.objects.push_back({"floor", testing::floor_grid(9, 0.4f), s.add_material(floor)});
   return s;
 }
 
 constexpr double kSigmas = 4.5;
 
-// Every floor element's W against the closed form, within kSigmas of its own standard error.
+// Every floor element's W against the closed form. The elements have the same expected W and
+// are independently randomised, so their spread gives the tolerance (the sample-variance
+// standard error overstates the structured samplers' error about 100x).
 void expect_plane_closed_form(const std::string& target, const std::string& sampler) {
   const float h = 0.5f, dmax = 1.25f;
   const Rgb plane_r(0.8f, 0.4f, 0.2f), rave(0.3f, 0.5f, 0.7f);
@@ -86,18 +76,21 @@ void expect_plane_closed_form(const std::string& target, const std::string& samp
   RenderSettings render;
   render.sampler = sampler;
   const Baked b = bake(scene, settings, obscurance, render);
-  size_t checked = 0;
-  for (size_t i = 0; i < b.elements.elements.size(); ++i) {
-    ASSERT_EQ(b.elements.elements[i].object, 1u) << "only the floor is baked";
-    for (int ch = 0; ch < 3; ++ch) {
-      const double exact = testing::plane_obscurance("sqrt", h, dmax, plane_r[ch], rave[ch]);
-      const double se = b.values.std_error[i][ch];
-      ASSERT_LT(se, 0.01) << "the test must be able to fail";
-      EXPECT_NEAR(b.values.obscurance[i][ch], exact, kSigmas * se + 1e-6) << target << " element " << i;
-    }
-    ++checked;
+  const size_t n = b.elements.elements.size();
+  ASSERT_GT(n, 40u);
+  for (size_t i = 0; i < n; ++i) ASSERT_EQ(b.elements.elements[i].object, 1u) << "only the floor is baked";
+  for (int ch = 0; ch < 3; ++ch) {
+    const double exact = testing::plane_obscurance("sqrt", h, dmax, plane_r[ch], rave[ch]);
+    // The ray origins sit up to 1.5e-5 above the floor (accel offset_scale): the plane that much nearer.
+    const double allowance =
+        std::fabs(testing::plane_obscurance("sqrt", h - 1.5e-5, dmax, plane_r[ch], rave[ch]) - exact) + 1e-6;
+    std::vector<double> w(n);
+    for (size_t i = 0; i < n; ++i) w[i] = b.values.obscurance[i][ch];
+    EXPECT_TRUE(testing::mean_matches(w, exact, allowance)) << target << " channel " << ch;
+    EXPECT_TRUE(testing::each_matches(w, exact, allowance)) << target << " channel " << ch;
+    const double power = sampler == "random" ? 0.01 : 0.002;  // a bias of 2 % (random) or 0.4 % fails
+    EXPECT_LT(testing::mean_tolerance(w, allowance), power * exact) << "the test must be able to fail";
   }
-  EXPECT_GT(checked, 40u);
 }
 
 TEST(VertexBake, FloorUnderPlaneMatchesClosedForm) { expect_plane_closed_form("vertex", "halton"); }
@@ -281,7 +274,7 @@ TEST(PatchBake, PatchesTileTheirTrianglesAndBudgetFollowsArea) {
 
 TEST(VertexBake, BadMeshesBakeWithWarningsAndFiniteValues) {
   Scene scene = testing::plane_above(0.3f, Rgb(0.5f), 2.0f);
-  TriangleMesh bad = floor_grid(5, 1.0f);
+  TriangleMesh bad = testing::floor_grid(5, 1.0f);
   bad.positions.push_back({NAN, 0, 0});         // a NaN vertex ...
   bad.indices.insert(bad.indices.end(), {0, 1, static_cast<uint32_t>(bad.positions.size() - 1)});
   bad.indices.insert(bad.indices.end(), {2, 2, 3});  // ... and a degenerate triangle
