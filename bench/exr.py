@@ -12,7 +12,9 @@ def read_exr(path):
         d = f.read()
     if d[:4] != b"\x76\x2f\x31\x01":
         raise ValueError(f"{path}: not an EXR file")
-    if d[5] & 0x1e:
+    # Version flags: 0x02 tiled, 0x08 deep, 0x10 multi-part. 0x04 (long attribute and channel
+    # names, which Blender sets) changes nothing in the layout read here.
+    if d[5] & 0x1a:
         raise ValueError(f"{path}: tiled, deep or multi-part EXR not supported here")
     p, attrs = 8, {}
     while d[p] != 0:
