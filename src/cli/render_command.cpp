@@ -1,5 +1,6 @@
 // obscura render SCENE: renders with one integrator and writes PNG/EXR, stats line and JSON.
 #include <cstdio>
+#include <filesystem>
 #include <optional>
 
 #include "accel/embree_device.h"
@@ -7,6 +8,7 @@
 #include "cli/commands.h"
 #include "cli/estimator_options.h"
 #include "cli/format.h"
+#include "cli/number_options.h"
 #include "cli/progress_bar.h"
 #include "cli/scene_setup.h"
 #include "cli/sparse_options.h"
@@ -18,6 +20,7 @@
 #include "render/render_job.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace obscura::cli {
 
@@ -38,6 +41,12 @@ struct RenderOptions {
   EstimatorOptions estimator;
   SparseOptions sparse;
 };
+
+constexpr const char* kDefaultOutput = "render.png";
+// 2^64 already turns any radiance white; beyond 2^127 the scale itself is infinite.
+constexpr int kMaxExposure = 64;
+
+bool is_png(const std::string& path) { return lower_extension(path) == ".png"; }
 
 int run_render(const RenderOptions& o) {
   LoadedScene loaded = load_for_command(o.scene);
@@ -64,11 +73,13 @@ int run_render(const RenderOptions& o) {
     throw InputError("", "--sparse", "sparse sampling is for the obscurance integrator, not " + render.integrator);
   validate(render);
   validate(obscurance);
-  std::vector<std::string> outputs = o.outputs.empty() ? std::vector<std::string>{"render.png"} : o.outputs;
-  for (const std::string& out : outputs) {
-    const std::string ext = out.size() >= 4 ? out.substr(out.size() - 4) : "";
-    if (ext != ".png" && ext != ".exr") throw InputError(out, "", "unknown image format (use .png or .exr)");
-  }
+  print_warnings(o.estimator.warnings());
+  if (!(std::abs(o.exposure) <= kMaxExposure))
+    throw InputError("", "--exposure", "must be between -" + std::to_string(kMaxExposure) + " and " +
+                                           std::to_string(kMaxExposure) + " stops");
+  const std::vector<std::string> outputs = o.outputs.empty() ? std::vector<std::string>{kDefaultOutput} : o.outputs;
+  for (const std::string& out : outputs)
+    if (!is_png(out) && lower_extension(out) != ".exr") throw InputError(out, "", "unknown image format (use .png or .exr)");
   const std::vector<std::string> aovs = integrator_aov_names(render.integrator);
   if (std::find(aovs.begin(), aovs.end(), o.png_aov) == aovs.end()) {
     std::string names;
@@ -76,6 +87,10 @@ int run_render(const RenderOptions& o) {
     throw InputError("", "--png-aov", "the " + render.integrator + " integrator has no AOV '" + o.png_aov +
                                           "' (it has " + names + ")");
   }
+
+  // Every file is checked before the render starts, so a long render never fails at the end.
+  for (const std::string& out : outputs) check_writable(out);
+  if (!o.stats_json.empty()) check_writable(o.stats_json);
 
   EmbreeDevice device(render.threads);
   const RayScene scene(device, loaded.scene);
@@ -87,8 +102,7 @@ int run_render(const RenderOptions& o) {
     result = render_image(scene, loaded.camera, render, obscurance, &progress);
   }
   for (const std::string& out : outputs) {
-    const bool png = out.substr(out.size() - 4) == ".png";
-    if (png) write_png(out, result.image, o.png_aov, ToneMap{o.exposure});
+    if (is_png(out)) write_png(out, result.image, o.png_aov, ToneMap{o.exposure});
     else write_image(out, result.image, ToneMap{o.exposure});
   }
   const AmbientTerm analytic = resolve_ambient(loaded.scene, obscurance);
@@ -162,6 +176,8 @@ int run_render(const RenderOptions& o) {
     if (result.sparse) stats["sparse"] = sparse_json;
     write_file_atomically(o.stats_json, stats.dump(2) + "\n");
   }
+  if (o.outputs.empty())
+    std::fprintf(stderr, "obscura: wrote %s (no -o given)\n", std::filesystem::absolute(kDefaultOutput).c_str());
   return 0;
 }
 
@@ -172,25 +188,29 @@ Command add_render_command(CLI::App& app) {
   CLI::App* c = app.add_subcommand("render", "Render a scene (obscurances, path tracing or ambient occlusion)");
   c->add_option("scene", o->scene, "Scene: builtin:NAME, a .json scene, or a mesh file (.obj .ply .gltf .glb)")
       ->required();
-  c->add_option("--integrator", o->integrator, "obscurance (default), pathtrace, ao")
-      ->check(CLI::IsMember({"obscurance", "pathtrace", "ao"}));
-  c->add_option("--spp", o->spp, "Primary samples per pixel (default 8)");
-  c->add_option("--obs-rays", o->obs_rays, "Obscurance rays per hit (default 5; ao: rays per sample, default 1)");
-  c->add_option("--threads", o->threads, "Worker threads (default: all cores)");
-  c->add_option("--width", o->width, "Image width (default 800)");
-  c->add_option("--height", o->height, "Image height (default 600)");
-  c->add_option("--max-depth", o->max_depth, "Specular recursion depth (default 6) / path tracer's path length cap");
-  c->add_option("--ao-distance", o->ao_distance, "ao integrator's maxdistance (default: dmax)");
+  c->add_option("--integrator", o->integrator, "What to render (default " + RenderSettings{}.integrator + ")")
+      ->check(CLI::IsMember(integrator_names()));
+  add_number(*c, "--spp", o->spp, "Primary samples per pixel (default 8)");
+  add_number(*c, "--obs-rays", o->obs_rays, "Obscurance rays per hit (default 5; ao: rays per sample, default 1)");
+  add_number(*c, "--threads", o->threads, "Worker threads (default: all cores)");
+  add_number(*c, "--width", o->width, "Image width (default 800)");
+  add_number(*c, "--height", o->height, "Image height (default 600)");
+  add_number(*c, "--max-depth", o->max_depth, "Specular recursion depth (default 6) / path tracer's path length cap");
+  add_number(*c, "--ao-distance", o->ao_distance, "ao integrator's maxdistance (default 0: dmax)");
   c->add_option("-o,--output", o->outputs, "Output image(s): .png (tone-mapped final) and/or .exr (all AOVs)");
   c->add_option("--stats-json", o->stats_json, "Write timing and ray counts as JSON");
-  c->add_option("--exposure", o->exposure, "PNG exposure in stops (default 0)");
-  c->add_option("--png-aov", o->png_aov, "AOV written to PNG outputs (default final; e.g. obscurance, indirect)");
+  add_number(*c, "--exposure", o->exposure,
+             "PNG exposure in stops, " + std::to_string(-kMaxExposure) + " to " + std::to_string(kMaxExposure) +
+                 " (default 0)");
+  c->add_option("--png-aov", o->png_aov,
+                 "AOV written to PNG outputs (default final; the obscurance integrator's: " +
+                     join(integrator_aov_names(RenderSettings{}.integrator)) + ")");
   c->add_flag("--progress", o->progress, "Draw the progress bar even when stderr is not a terminal");
   CLI::Option* adaptive =
       c->add_flag("--adaptive", o->adaptive, "Adaptive obscurances: batches of --obs-rays until the standard error of W "
                                              "is below --target-error (section 8.3.1)");
-  CLI::Option* target = c->add_option("--target-error", o->target_error, "Standard error of W to stop at (with --adaptive)");
-  CLI::Option* max_rays = c->add_option("--max-rays", o->max_rays, "Most obscurance rays per hit with --adaptive (default 256)");
+  CLI::Option* target = add_number(*c, "--target-error", o->target_error, "Standard error of W to stop at (with --adaptive)");
+  CLI::Option* max_rays = add_number(*c, "--max-rays", o->max_rays, "Most obscurance rays per hit with --adaptive (default 256)");
   adaptive->needs(target);
   target->needs(adaptive);
   max_rays->needs(adaptive);

@@ -148,7 +148,7 @@ TEST_F(Cli, NonDiffuseAndLightShotOptions) {
   EXPECT_GT(j["lightshot"]["area_reached"].get<double>(), 0);
   EXPECT_EQ(run("render builtin:cornell-box --nondiffuse mirror").exit_code, 2);
   EXPECT_EQ(run("render builtin:cornell-box --ambient radiosity").exit_code, 2);
-  EXPECT_EQ(run("render builtin:cornell-box --translucent-occluder 2").exit_code, 2);
+  EXPECT_EQ(run("render builtin:cornell-box --translucent-occluder 2").exit_code, 1);  // out of range
   write("bad.json", R"({"version": 1, "obscurance": {"nondiffuse": "mirror"},
                         "objects": [{"quad": {"corner": [0,0,0], "edge_u": [1,0,0], "edge_v": [0,0,1]}}]})");
   const Result bad = run("render " + path("bad.json") + " -o " + path("x.png"));
@@ -190,7 +190,7 @@ TEST_F(Cli, MalformedJsonNamesTheLine) {
 
 TEST_F(Cli, UnwritableOutputLeavesNothing) {
   const Result r = run("render builtin:cornell-box --width 8 --height 8 --spp 1 -o " + path("missing/dir/x.png"));
-  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.exit_code, 3);  // a system error: the reason is the system's
   EXPECT_NE(r.output.find("missing/dir/x.png"), std::string::npos) << r.output;
   EXPECT_TRUE(no_files_but({}));
 }
