@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "scene/percent_decoded.h"
 
 namespace obscura {
 namespace {
@@ -144,20 +145,6 @@ class GltfChecker {
     if (!fs::is_regular_file(path, ec)) return std::nullopt;
     const uint64_t size = fs::file_size(path, ec);
     return ec ? std::nullopt : std::optional<uint64_t>(size);
-  }
-
-  static std::string percent_decoded(const std::string& s) {
-    std::string out;
-    for (size_t i = 0; i < s.size(); ++i) {
-      if (s[i] == '%' && i + 2 < s.size() && std::isxdigit(static_cast<unsigned char>(s[i + 1])) &&
-          std::isxdigit(static_cast<unsigned char>(s[i + 2]))) {
-        out += static_cast<char>(std::stoi(s.substr(i + 1, 2), nullptr, 16));
-        i += 2;
-      } else {
-        out += s[i];
-      }
-    }
-    return out;
   }
 
   void check_buffers() {

@@ -24,6 +24,7 @@
 #include "core/file_extension.h"
 #include "image/tone_map.h"
 #include "scene/mesh_file_checks.h"
+#include "scene/percent_decoded.h"
 #include "scene/ply_reader.h"
 
 namespace obscura {
@@ -152,20 +153,6 @@ class TextureLoader {
       if (fs::is_regular_file(p, ec)) return p.lexically_normal();
     }
     return candidates[0].lexically_normal();
-  }
-
-  static std::string percent_decoded(const std::string& s) {
-    std::string out;
-    for (size_t i = 0; i < s.size(); ++i) {
-      if (s[i] == '%' && i + 2 < s.size() && std::isxdigit(static_cast<unsigned char>(s[i + 1])) &&
-          std::isxdigit(static_cast<unsigned char>(s[i + 2]))) {
-        out += static_cast<char>(std::stoi(s.substr(i + 1, 2), nullptr, 16));
-        i += 2;
-      } else {
-        out += s[i];
-      }
-    }
-    return out;
   }
 
   std::shared_ptr<const Texture> decode_embedded(const aiTexture& t, const std::string& name) {

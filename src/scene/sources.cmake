@@ -1,5 +1,6 @@
 list(APPEND OBSCURA_SOURCES)
-list(APPEND OBSCURA_SOURCES src/scene/mesh_import.cpp src/scene/mesh_file_checks.cpp src/scene/ply_reader.cpp)
+list(APPEND OBSCURA_SOURCES src/scene/mesh_import.cpp src/scene/mesh_file_checks.cpp src/scene/ply_reader.cpp
+  src/scene/percent_decoded.cpp)
 list(APPEND OBSCURA_SOURCES
   src/scene/auto_camera.cpp
   src/scene/builtin_scenes.cpp

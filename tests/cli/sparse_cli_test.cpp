@@ -9,6 +9,7 @@
 #include <string>
 
 #include "image/image_io.h"
+#include "support/scratch_dir_test.h"
 #include "support/command.h"
 
 namespace fs = std::filesystem;
@@ -18,17 +19,9 @@ namespace {
 using Result = obscura::testing::CommandResult;
 Result run(const std::string& args) { return obscura::testing::run_obscura(args); }
 
-class SparseCli : public ::testing::Test {
+class SparseCli : public obscura::testing::ScratchDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("obscura_sparse_cli_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  fs::path dir_;
+  SparseCli() : ScratchDirTest("sparse_cli") {}
 };
 
 TEST_F(SparseCli, RenderReportsTheSparsePass) {

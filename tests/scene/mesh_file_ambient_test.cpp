@@ -17,6 +17,7 @@
 #include "render/render_job.h"
 #include "render/settings.h"
 #include "scene/scene_loader.h"
+#include "support/scratch_dir_test.h"
 #include "support/command.h"
 
 namespace obscura {
@@ -25,21 +26,10 @@ namespace {
 namespace fs = std::filesystem;
 using testing::run_obscura;
 
-class MeshFileAmbientTest : public ::testing::Test {
+class MeshFileAmbientTest : public obscura::testing::ScratchDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("obscura_mesh_ambient_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  MeshFileAmbientTest() : ScratchDirTest("mesh_ambient") {}
 
-  std::string write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p, std::ios::binary) << text;
-    return p.string();
-  }
 
   // A dark (R = 0.1) unit square in the xz plane: nothing above it, so every obscurance ray from
   // it is open, W is Rave with colour bleeding and 1 without, with no Monte Carlo error.
@@ -53,7 +43,6 @@ class MeshFileAmbientTest : public ::testing::Test {
     return nlohmann::json::parse(in);
   }
 
-  fs::path dir_;
 };
 
 // The scene's obscurance block as the commands read it (cli/scene_setup.cpp).

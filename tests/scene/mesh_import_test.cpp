@@ -10,27 +10,17 @@
 #include <map>
 
 #include "core/error.h"
+#include "support/scratch_dir_test.h"
 
 namespace obscura {
 namespace {
 
 namespace fs = std::filesystem;
 
-class MeshImportTest : public ::testing::Test {
+class MeshImportTest : public obscura::testing::ScratchDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("obscura_mesh_import_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  MeshImportTest() : ScratchDirTest("mesh_import") {}
 
-  std::string write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p, std::ios::binary) << text;
-    return p.string();
-  }
   static bool has_warning(const Scene& s, const std::string& part) {
     for (const auto& line : s.warnings.summary())
       if (line.find(part) != std::string::npos) return true;
@@ -42,7 +32,6 @@ class MeshImportTest : public ::testing::Test {
     return all;
   }
 
-  fs::path dir_;
 };
 
 const char* const kQuadObj =
