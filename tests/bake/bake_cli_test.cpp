@@ -187,8 +187,10 @@ pid_t spawn_obscura(const std::vector<std::string>& args, const std::string& log
 
 // A bake of few elements and many rays: 1 thread, seconds long, far longer than its checkpoint
 // interval. Chunks follow the element count, so even ~100 vertices checkpoint element by element.
+// About 1.4 s on one idle core (release build): long enough that the bake is still running well
+// after its first save, with the checkpoint interval of 0.1 s below, on a fast machine too.
 std::vector<std::string> slow_bake(const std::string& dir, const std::string& out, int threads) {
-  return {"bake", "builtin:cornell-box", "--rays", "32768", "--ao", "--threads", std::to_string(threads),
+  return {"bake", "builtin:cornell-box", "--rays", "131072", "--ao", "--threads", std::to_string(threads),
           "-o", dir + "/" + out + ".csv", "-o", dir + "/" + out + ".ply"};
 }
 
@@ -213,7 +215,7 @@ void interrupt_and_resume(const std::string& dir, int signal) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   ASSERT_TRUE(running) << "the bake ended without writing a checkpoint\n" << file_bytes(dir + "/first.log");
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // a few more saves
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));  // a save or so more, while the workers go on
   ::kill(pid, signal);
   ASSERT_EQ(::waitpid(pid, &status, 0), pid);
   if (signal == SIGKILL) {
