@@ -29,8 +29,11 @@ Rgb BakeNormalisation::normalised(Rgb w) const {
 
 GlbLightmap glb_lightmap(const Image& lightmap, const BakeNormalisation& normalisation, const std::string& what) {
   Image maps(lightmap.width, lightmap.height);
-  ImageLayer& grey = maps.add_layer("occlusion");
-  ImageLayer& colour = maps.add_layer("obscurance");
+  maps.add_layer("occlusion");
+  maps.add_layer("obscurance");
+  // Taken after both add_layer calls: each may move the layers.
+  ImageLayer& grey = *maps.find("occlusion");
+  ImageLayer& colour = *maps.find("obscurance");
   const ImageLayer* w = lightmap.find("obscurance");
   const ImageLayer* ao = lightmap.find("ao");
   if (!w) throw InputError(what, "", "the lightmap has no obscurance layer");
