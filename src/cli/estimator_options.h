@@ -23,8 +23,8 @@ struct EstimatorOptions {
   std::optional<uint32_t> lightshot_paths, vpls, vpl_samples;
   bool expand_direct = false;
 
-  // `default_sampler` only names the default in the help text.
-  void add_to(CLI::App& app, const std::string& default_sampler = "halton");
+  // `default_sampler` only names the default in the help text (the command sets the value).
+  void add_to(CLI::App& app, const std::string& default_sampler = RenderSettings{}.sampler);
   // Overrides the fields of `obscurance` / `render` that were given on the command line.
   void apply(ObscuranceSettings& obscurance, RenderSettings& render) const;
   // doubtful_settings() of the values given on the command line (Rave above 1), for warnings.

@@ -112,7 +112,9 @@ int run_render(const RenderOptions& o) {
                "obscura: %s %ux%u, %u spp%s: %.3f s (+%.3f s BVH build), %s rays (camera %s, "
                "shadow %s, obscurance %s, specular %s, bounce %s), %.2f Mrays/s\n",
                render.integrator.c_str(), render.width, render.height, render.spp,
-               render.integrator == "pathtrace" ? "" : (", " + std::to_string(obscurance.rays) + " obscurance rays").c_str(),
+               integrator_casts_obscurance_rays(render.integrator)
+                   ? (", " + std::to_string(obscurance.rays) + " obscurance rays").c_str()
+                   : "",
                result.seconds,
                scene.build_seconds(), format_count(result.rays.total()).c_str(),
                format_count(result.rays.camera).c_str(), format_count(result.rays.shadow).c_str(),

@@ -42,7 +42,8 @@ struct StudyOptions {
 };
 
 struct StudySparseOptions {
-  std::string scene, out = "study-sparse", resolution = "320x240", sampler = "halton";
+  std::string scene, out = "study-sparse", resolution = "320x240";
+  std::optional<std::string> sampler;  // default: the scene's render settings' (RenderSettings' default)
   uint32_t rays = 64;
   SparseSettings sparse;
   std::optional<uint32_t> threads;
@@ -88,7 +89,9 @@ int run_sparse(const StudySparseOptions& o) {
   validate(obscurance, SettingOrigin{});
   if (o.threads) loaded.render.threads = *o.threads;
   if (o.seed) loaded.render.seed = *o.seed;
+  if (o.sampler) loaded.render.sampler = *o.sampler;
   validate(loaded.render);
+  const std::string& sampler_name = loaded.render.sampler;
   const SparseSettings& settings = o.sparse;
   const std::filesystem::path out(o.out);
   prepare_output_folder(out, {"sparse.exr", "sparse.png", "dense.png"});
@@ -98,7 +101,7 @@ int run_sparse(const StudySparseOptions& o) {
   const RayScene scene(device, loaded.scene);
   const float dmax = obscurance.dmax ? *obscurance.dmax : default_dmax(scene.bounds());
   const auto falloff = make_falloff(obscurance.rho);
-  const auto sampler = make_sampler(o.sampler, o.rays, seed);
+  const auto sampler = make_sampler(sampler_name, o.rays, seed);
   const ObscuranceEstimator estimator(scene, *falloff, *sampler, dmax, obscurance.color_bleeding,
                                       resolve_ambient(loaded.scene, obscurance).average_reflectivity);
   const std::vector<PrimaryHit> hits = primary_hits(scene, loaded.camera, width, height);
@@ -144,7 +147,7 @@ int run_sparse(const StudySparseOptions& o) {
   write_exr((out / "sparse.exr").string(), img);
   write_png((out / "sparse.png").string(), img, "sparse");
   write_png((out / "dense.png").string(), img, "dense");
-  std::printf("%s %ux%u, %u %s rays per estimate\n", loaded.scene.source.c_str(), width, height, o.rays, o.sampler.c_str());
+  std::printf("%s %ux%u, %u %s rays per estimate\n", loaded.scene.source.c_str(), width, height, o.rays, sampler_name.c_str());
   std::printf("sparse: estimated %llu of %llu hit pixels (%.1f %%) + %u validation, interpolated %llu; %.3f s, %.2fM rays\n",
               static_cast<unsigned long long>(sparse.stats.estimated), static_cast<unsigned long long>(hit_pixels),
               100.0 * sparse.stats.estimated / hit_pixels, sparse.stats.validation,
@@ -320,7 +323,8 @@ Command add_study_command(CLI::App& app) {
   CLI::App* sp = study->add_subcommand("sparse", "Sparse obscurances (8.3.1) against the dense image of one view");
   sp->add_option("scene", so->scene, "Scene: builtin:NAME, a .json scene, or a mesh file")->required();
   add_number(*sp, "--obs-rays", so->rays, "Rays per estimate (default 64)");
-  sp->add_option("--sampler", so->sampler, "Point set: " + join(sampler_names()) + " (default " + so->sampler + ")")
+  sp->add_option("--sampler", so->sampler,
+                 "Point set: " + join(sampler_names()) + " (default: the scene's, else " + RenderSettings{}.sampler + ")")
       ->check(CLI::IsMember(sampler_names()));
   sp->add_option("--resolution", so->resolution, "Image size WIDTHxHEIGHT (default 320x240)");
   add_number(*sp, "--spacing", so->sparse.spacing, "Coarsest cell size in pixels, a power of two (default 8)");

@@ -13,6 +13,7 @@ struct Entry {
   const char* name;
   std::unique_ptr<Integrator> (*make)(const IntegratorInputs&);
   std::vector<std::string> (*aovs)();
+  bool casts_obscurance_rays;
 };
 
 template <typename T>
@@ -21,9 +22,9 @@ std::unique_ptr<Integrator> make(const IntegratorInputs& inputs) {
 }
 
 const Entry kRegistry[] = {
-    {"obscurance", &make<ObscuranceIntegrator>, &ObscuranceIntegrator::aovs},
-    {"pathtrace", &make<PathTracer>, &PathTracer::aovs},
-    {"ao", &make<AoIntegrator>, &AoIntegrator::aovs},
+    {"obscurance", &make<ObscuranceIntegrator>, &ObscuranceIntegrator::aovs, true},
+    {"pathtrace", &make<PathTracer>, &PathTracer::aovs, false},
+    {"ao", &make<AoIntegrator>, &AoIntegrator::aovs, true},
 };
 
 [[noreturn]] void unknown_integrator(const std::string& name) {
@@ -48,6 +49,12 @@ std::unique_ptr<Integrator> make_integrator(const std::string& name, const Integ
 std::vector<std::string> integrator_aov_names(const std::string& name) {
   for (const Entry& e : kRegistry)
     if (name == e.name) return e.aovs();
+  unknown_integrator(name);
+}
+
+bool integrator_casts_obscurance_rays(const std::string& name) {
+  for (const Entry& e : kRegistry)
+    if (name == e.name) return e.casts_obscurance_rays;
   unknown_integrator(name);
 }
 

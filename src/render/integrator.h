@@ -55,5 +55,8 @@ std::unique_ptr<Integrator> make_integrator(const std::string& name, const Integ
 std::vector<std::string> integrator_names();
 // The AOVs an integrator writes, known before anything is built (so options can be checked early).
 std::vector<std::string> integrator_aov_names(const std::string& name);
+// Whether the kind casts `obscurance.rays` rays per hit or sample (obscurance, ao; not the path
+// tracer), so a summary states that count only where it means something.
+bool integrator_casts_obscurance_rays(const std::string& name);
 
 }  // namespace obscura

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -16,6 +17,7 @@
 #include "render/settings.h"
 #include "sampling/sampler.h"
 #include "support/command.h"
+#include "support/scratch_dir_test.h"
 
 namespace fs = std::filesystem;
 using obscura::testing::run_obscura;
@@ -107,6 +109,73 @@ TEST(RegistryNames, SceneFormatListsMatchTheRegistries) {
   for (const auto& l : lists) {
     const std::string shown = "`" + std::string(l.key) + "` (`" + join(l.names, "`, `") + "`)";
     EXPECT_NE(text.str().find(shown), std::string::npos) << "docs/scene-format.md does not show " << shown;
+  }
+}
+
+// Each command's help names the default sampler the settings give it (RenderSettings' own, the
+// bake's kDefaultBakeSampler), not one written into the command.
+TEST(RegistryNames, HelpNamesTheSettingsDefaultSampler) {
+  const struct {
+    const char* command;
+    std::string shown;
+  } defaults[] = {{"render", "(default " + obscura::RenderSettings{}.sampler + ")"},
+                  {"probe", "(default " + obscura::RenderSettings{}.sampler + ")"},
+                  {"bake", "(default " + std::string(obscura::kDefaultBakeSampler) + ")"},
+                  {"study sparse", "else " + obscura::RenderSettings{}.sampler + ")"}};
+  for (const auto& d : defaults) {
+    const auto help = run_obscura(std::string(d.command) + " --help");
+    ASSERT_EQ(help.exit_code, 0) << help.output;
+    EXPECT_NE(help.output.find(d.shown), std::string::npos) << d.command << ": no '" << d.shown << "' in\n" << help.output;
+  }
+}
+
+class RegistryScene : public obscura::testing::ScratchDirTest {
+ protected:
+  RegistryScene() : ScratchDirTest("registry_names") {}
+  // A floor and a box, with `render` as the scene's render block.
+  std::string scene_with_render_block(const std::string& render) const {
+    return write("scene.json", R"({"version": 1, "materials": {"grey": {"color": [0.5, 0.5, 0.5]}},
+      "objects": [{"name": "floor", "quad": {"corner": [-1, 0, -1], "edge_u": [0, 0, 2], "edge_v": [2, 0, 0]}, "material": "grey"},
+                  {"name": "box", "box": {"min": [-0.2, 0, -0.2], "max": [0.2, 0.4, 0.2]}, "material": "grey"}],
+      "render": )" + render + "}");
+  }
+};
+
+// `study sparse` uses the sampler of the scene's render settings unless --sampler names one, and
+// RenderSettings' default when the scene names none, as render does: every registered sampler
+// named by a scene must be the one the study reports using.
+TEST_F(RegistryScene, StudySparseTakesTheScenesSampler) {
+  std::vector<std::pair<std::string, std::string>> cases;  // render block, sampler expected
+  cases.push_back({"{}", obscura::RenderSettings{}.sampler});
+  for (const std::string& name : obscura::sampler_names()) cases.push_back({R"({"sampler": ")" + name + "\"}", name});
+  for (const auto& [block, expected] : cases) {
+    const std::string scene = scene_with_render_block(block);
+    const auto r = run_obscura("study sparse " + scene + " --resolution 16x12 --obs-rays 4 --validation 8 --out " +
+                               path("study"));
+    ASSERT_EQ(r.exit_code, 0) << block << "\n" << r.output;
+    EXPECT_NE(r.output.find("4 " + expected + " rays per estimate"), std::string::npos) << block << "\n" << r.output;
+  }
+  // --sampler still wins over the scene's.
+  const std::string scene = scene_with_render_block(R"({"sampler": "random"})");
+  const auto r = run_obscura("study sparse " + scene + " --resolution 16x12 --obs-rays 4 --validation 8 --sampler r2 --out " +
+                             path("study"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("4 r2 rays per estimate"), std::string::npos) << r.output;
+}
+
+// The render summary states the obscurance rays per hit for the integrator kinds that the
+// registry says cast them, and those are the kinds whose renders count obscurance rays.
+TEST_F(RegistryScene, RenderSummaryFollowsTheIntegratorKind) {
+  static const std::regex counted("obscurance ([0-9.]+[kM]?),");
+  for (const std::string& name : obscura::integrator_names()) {
+    const auto r = run_obscura("render builtin:cornell-box --width 8 --height 8 --spp 1 --obs-rays 3 --integrator " +
+                               name + " -o " + path(name + ".png"));
+    ASSERT_EQ(r.exit_code, 0) << name << "\n" << r.output;
+    const bool casts = obscura::integrator_casts_obscurance_rays(name);
+    EXPECT_EQ(r.output.find(", 3 obscurance rays") != std::string::npos, casts) << name << "\n" << r.output;
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(r.output, m, counted)) << name << "\n" << r.output;
+    EXPECT_EQ(m[1] != "0", casts) << name << " counted " << m[1] << " obscurance rays\n" << r.output;
   }
 }
 
