@@ -18,27 +18,15 @@
 #include "geometry/primitives.h"
 #include "scene/builtin_scenes.h"
 #include "support/analytic_scenes.h"
+#include "support/bake_run.h"
 #include "support/closed_forms.h"
 #include "support/replicas.h"
 
 namespace obscura {
 namespace {
 
-struct Baked {
-  BakeElements elements;
-  BakeValues values;
-};
-
-Baked bake(const Scene& scene, const BakeSettings& settings, const ObscuranceSettings& obscurance = {}) {
-  EmbreeDevice device;
-  const RayScene rs(device, scene);
-  Warnings warnings;
-  Baked out;
-  out.elements = make_bake_elements(scene, settings, warnings);
-  const Baker baker(rs, out.elements, settings, obscurance, RenderSettings{});
-  run_bake(baker, out.values, BakeJobOptions{}, nullptr);
-  return out;
-}
+using testing::bake;
+using testing::Baked;
 
 TEST(AtlasBake, FloorTexelsUnderPlaneMatchClosedForm) {
   const float h = 0.5f, dmax = 1.25f;

@@ -14,18 +14,18 @@
 #include "image/image.h"
 #include "image/image_io.h"
 #include "scene/scene_json.h"
+#include "support/scratch_dir_test.h"
 
 namespace obscura {
 namespace {
 
 namespace fs = std::filesystem;
 
-class Fingerprint : public ::testing::Test {
+class Fingerprint : public obscura::testing::ScratchDirTest {
  protected:
+  Fingerprint() : ScratchDirTest("fingerprint") {}
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("obscura_fingerprint_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
+    ScratchDirTest::SetUp();
     // Two textures of one size that differ in one texel, and one with alpha.
     for (const char* name : {"a.png", "b.png"}) {
       Image image(4, 4);
@@ -35,7 +35,6 @@ class Fingerprint : public ::testing::Test {
       write_png((dir_ / name).string(), image, "rgb");
     }
   }
-  void TearDown() override { fs::remove_all(dir_); }
 
   // A floor under a glass block, with the glass material's JSON and the floor's transform.
   Scene scene(const std::string& glass, const std::string& floor_transform = "{\"translate\": [0, 0, 0]}") const {
@@ -55,7 +54,6 @@ class Fingerprint : public ::testing::Test {
     Warnings warnings;
     return bake_fingerprint(s, settings, make_bake_elements(s, bake, warnings));
   }
-  fs::path dir_;
 };
 
 constexpr const char* kGlass = R"({"color": [0.9, 0.9, 0.9], "transparent": 1, "diffuse": 0, "ior": 1.5)";

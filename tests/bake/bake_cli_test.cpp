@@ -21,6 +21,7 @@
 #include "scene/builtin_scenes.h"
 #include "scene/scene_loader.h"
 #include "support/command.h"
+#include "support/scratch_dir_test.h"
 
 namespace fs = std::filesystem;
 using obscura::testing::run_command;
@@ -28,22 +29,14 @@ using obscura::testing::run_obscura;
 
 namespace {
 
-class BakeCli : public ::testing::Test {
+class BakeCli : public obscura::testing::ScratchDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("obscura_bake_cli_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  BakeCli() : ScratchDirTest("bake_cli") {}
   size_t file_count() const {
     size_t n = 0;
     for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir_)) ++n;
     return n;
   }
-  fs::path dir_;
 };
 
 // tools/gltf-validator, found from the tests' data directory (tests/data).

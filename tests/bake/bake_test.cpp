@@ -24,30 +24,15 @@
 #include "core/error.h"
 #include "scene/builtin_scenes.h"
 #include "support/analytic_scenes.h"
+#include "support/bake_run.h"
 #include "support/closed_forms.h"
 #include "support/replicas.h"
 
 namespace obscura {
 namespace {
 
-struct Baked {
-  BakeElements elements;
-  BakeValues values;
-  BakeRunStats stats;
-};
-
-Baked bake(const Scene& scene, const BakeSettings& settings, const ObscuranceSettings& obscurance,
-           RenderSettings render = {}, BakeJobOptions job = {}, Progress* progress = nullptr) {
-  EmbreeDevice device;
-  const RayScene rs(device, scene);
-  Warnings warnings;
-  Baked out;
-  out.elements = make_bake_elements(scene, settings, warnings);
-  const Baker baker(rs, out.elements, settings, obscurance, render);
-  job.threads = render.threads;
-  out.stats = run_bake(baker, out.values, job, progress);
-  return out;
-}
+using testing::bake;
+using testing::Baked;
 
 Scene floor_under_plane(float h, Rgb plane_r) {
   Scene s = testing::plane_above(h, plane_r);

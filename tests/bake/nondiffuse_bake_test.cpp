@@ -21,6 +21,7 @@
 #include "geometry/primitives.h"
 #include "scene/scene_loader.h"
 #include "support/analytic_scenes.h"
+#include "support/bake_run.h"
 #include "support/closed_forms.h"
 #include "support/replicas.h"
 
@@ -94,10 +95,7 @@ std::string case_name(const Case& c) {
   return name + (c.color_bleeding ? "_cb" : "") + (c.adaptive ? "_adaptive" : "");
 }
 
-struct Baked {
-  BakeElements elements;
-  BakeValues values;
-};
+using testing::Baked;
 
 Baked bake(const Scene& scene, const Case& c, bool ao) {
   BakeSettings settings;
@@ -120,14 +118,7 @@ Baked bake(const Scene& scene, const Case& c, bool ao) {
   RenderSettings render;
   render.sampler = "sobol";  // the bake's default
   render.seed = 3;
-  EmbreeDevice device;
-  const RayScene rs(device, scene);
-  Warnings warnings;
-  Baked out;
-  out.elements = make_bake_elements(scene, settings, warnings);
-  const Baker baker(rs, out.elements, settings, obscurance, render);
-  run_bake(baker, out.values, BakeJobOptions{}, nullptr);
-  return out;
+  return testing::bake(scene, settings, obscurance, render);
 }
 
 // Baked values (one channel of W, or the ao) against the closed form exact_at(0), where
@@ -228,16 +219,7 @@ Scene occluder_over_floor(Occluder occluder) {
   }
   const uint32_t t = scene.add_material(top);
   scene.objects.push_back({"top", make_quad({-kHalf, kWall, -kHalf}, {2 * kHalf, 0, 0}, {0, 0, 2 * kHalf}), t});
-  if (occluder == Occluder::kPane) {
-    Material pane;
-    pane.name = "pane";
-    pane.diffuse = 0;
-    pane.transparent = 1;
-    pane.ior = 1.0f;
-    const uint32_t p = scene.add_material(pane);
-    scene.objects.push_back({"pane_lower", make_quad({-kHalf, 0.2f, -kHalf}, {2 * kHalf, 0, 0}, {0, 0, 2 * kHalf}), p});
-    scene.objects.push_back({"pane_upper", make_quad({-kHalf, 0.21f, -kHalf}, {0, 0, 2 * kHalf}, {2 * kHalf, 0, 0}), p});
-  }
+  if (occluder == Occluder::kPane) testing::add_index_one_pane(scene, kHalf);
   return scene;
 }
 

@@ -12,6 +12,7 @@
 
 #include "image/image_io.h"
 #include "support/command.h"
+#include "support/scratch_dir_test.h"
 
 namespace fs = std::filesystem;
 
@@ -20,17 +21,9 @@ namespace {
 using Result = obscura::testing::CommandResult;
 Result run(const std::string& args) { return obscura::testing::run_obscura(args); }
 
-class Cli : public ::testing::Test {
+class Cli : public obscura::testing::ScratchDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("obscura_cli_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  void write(const std::string& name, const std::string& text) const { std::ofstream(path(name)) << text; }
+  Cli() : ScratchDirTest("cli") {}
   bool no_files_but(std::initializer_list<std::string> allowed) const {
     for (const auto& e : fs::directory_iterator(dir_)) {
       bool ok = false;
@@ -39,7 +32,6 @@ class Cli : public ::testing::Test {
     }
     return true;
   }
-  fs::path dir_;
 };
 
 TEST_F(Cli, RendersCornellBoxToPngExrAndStats) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "support/command.h"
+#include "support/scratch_dir_test.h"
 
 namespace fs = std::filesystem;
 using obscura::testing::CommandResult;
@@ -28,16 +29,9 @@ struct Try {
   std::string extra = {};  // other options the case needs (--adaptive, --target atlas)
 };
 
-class OptionValues : public ::testing::Test {
+class OptionValues : public obscura::testing::ScratchDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("obscura_option_values_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  OptionValues() : ScratchDirTest("option_values") {}
 
   // Runs `base` + each case. `base` is a command and "--option value" pairs, of which those the
   // case gives itself are left out (an option given twice is a usage error of its own); DIR
@@ -69,7 +63,6 @@ class OptionValues : public ::testing::Test {
       }
     }
   }
-  fs::path dir_;
 };
 
 const std::string kRender = "render builtin:cornell-box --width 8 --height 8 --spp 1 -o DIR/r.png";

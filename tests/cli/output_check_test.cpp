@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "support/command.h"
+#include "support/scratch_dir_test.h"
 
 namespace fs = std::filesystem;
 using obscura::testing::CommandResult;
@@ -19,13 +20,13 @@ using obscura::testing::run_obscura;
 
 namespace {
 
-class OutputCheck : public ::testing::Test {
+class OutputCheck : public obscura::testing::ScratchDirTest {
  public:
+  OutputCheck() : ScratchDirTest("output_check") {}
+  using ScratchDirTest::dir_;  // the cases below build their paths from it
+  using ScratchDirTest::path;
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("obscura_output_check_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    ScratchDirTest::SetUp();
     std::ofstream(path("file.txt")) << "a regular file";
     fs::create_directories(path("folder.png"));
     fs::create_directories(path("folder.csv"));
@@ -34,9 +35,8 @@ class OutputCheck : public ::testing::Test {
   }
   void TearDown() override {
     fs::permissions(dir_, fs::perms::owner_all, fs::perm_options::add);
-    fs::remove_all(dir_);
+    ScratchDirTest::TearDown();
   }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
   // Everything in the test folder except what SetUp made.
   std::vector<std::string> stray_files() const {
     std::vector<std::string> out;
@@ -46,7 +46,6 @@ class OutputCheck : public ::testing::Test {
     }
     return out;
   }
-  fs::path dir_;
 };
 
 struct BadPath {

@@ -10,35 +10,19 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "support/command.h"
+#include "support/scratch_dir_test.h"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int exit_code;
-  std::string output;
-};
+using Result = obscura::testing::CommandResult;
+Result run(const std::string& args) { return obscura::testing::run_obscura(args); }
 
-Result run(const std::string& args) {
-  const std::string command = std::string(OBSCURA_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  while (size_t n = fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-class StudyCli : public ::testing::Test {
+class StudyCli : public obscura::testing::ScratchDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("obscura_study_cli_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
+  StudyCli() : ScratchDirTest("study_cli") {}
 };
 
 TEST_F(StudyCli, WritesCsvMapsAndTableAndReusesTheReference) {

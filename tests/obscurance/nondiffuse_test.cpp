@@ -17,6 +17,7 @@
 #include "obscurance/estimator.h"
 #include "obscurance/inner_obscurance.h"
 #include "sampling/sampler.h"
+#include "support/analytic_scenes.h"
 #include "support/closed_forms.h"
 #include "support/replicas.h"
 
@@ -225,17 +226,7 @@ TEST(TransparentPane, IndexOneLeavesWUnchanged) {
   const Rgb rw(0.7f, 0.4f, 0.1f), rave(0.3f, 0.45f, 0.6f);
   Scene wall_only = ceiling_scene(h, diffuse("wall", rw), std::nullopt);
   Scene with_pane = ceiling_scene(h, diffuse("wall", rw), std::nullopt);
-  Material pane;
-  pane.name = "pane";
-  pane.diffuse = 0;
-  pane.transparent = 1;
-  pane.ior = 1.0f;
-  const uint32_t p = with_pane.add_material(pane);
-  // Both faces: the pane is a thin closed slab, entered and left.
-  with_pane.objects.push_back(
-      {"pane_lower", make_quad({-kHalf, 0.2f, -kHalf}, {2 * kHalf, 0, 0}, {0, 0, 2 * kHalf}), p});
-  with_pane.objects.push_back(
-      {"pane_upper", make_quad({-kHalf, 0.21f, -kHalf}, {0, 0, 2 * kHalf}, {2 * kHalf, 0, 0}), p});
+  const uint32_t p = testing::add_index_one_pane(with_pane, kHalf);
   for (bool cb : {false, true}) {
     const Replicated a = estimate_at_origin(wall_only, {}, cb, rave, "halton");
     const Replicated b = estimate_at_origin(with_pane, {}, cb, rave, "halton");

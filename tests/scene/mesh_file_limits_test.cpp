@@ -17,6 +17,7 @@
 
 #include "core/error.h"
 #include "scene/mesh_import.h"
+#include "support/scratch_dir_test.h"
 
 #if defined(__SANITIZE_ADDRESS__)
 #define OBSCURA_TEST_ASAN 1
@@ -76,21 +77,9 @@ ChildImport import_in_child(const std::string& path) {
   return result;
 }
 
-class MeshFileLimitsTest : public ::testing::Test {
+class MeshFileLimitsTest : public obscura::testing::ScratchDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("obscura_mesh_limits_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string write(const std::string& name, const std::string& bytes) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p, std::ios::binary) << bytes;
-    return p.string();
-  }
+  MeshFileLimitsTest() : ScratchDirTest("mesh_limits") {}
 
   // The file must be refused quickly, with `expected` in a message that starts with the name of
   // the file at fault (`named`, by default the file itself).
@@ -103,8 +92,6 @@ class MeshFileLimitsTest : public ::testing::Test {
     EXPECT_NE(r.message.find(expected), std::string::npos) << "expected '" << expected << "' in: " << r.message;
     EXPECT_LT(r.cpu_seconds, 1.0) << r.message;
   }
-
-  fs::path dir_;
 };
 
 template <typename T>

@@ -20,6 +20,21 @@ inline Scene plane_above(float h, Rgb r, float half = 100.0f) {
   return s;
 }
 
+// Adds a pane of index 1 (no Fresnel reflection, no bending) of half-size `half` between y = 0.2
+// and 0.21: a thin closed slab of two quads, the lower facing down, the upper up, so rays going up
+// enter and leave it. Returns the pane's material index.
+inline uint32_t add_index_one_pane(Scene& s, float half = 100.0f) {
+  Material pane;
+  pane.name = "pane";
+  pane.diffuse = 0;
+  pane.transparent = 1;
+  pane.ior = 1.0f;
+  const uint32_t p = s.add_material(pane);
+  s.objects.push_back({"pane_lower", make_quad({-half, 0.2f, -half}, {2 * half, 0, 0}, {0, 0, 2 * half}), p});
+  s.objects.push_back({"pane_upper", make_quad({-half, 0.21f, -half}, {0, 0, 2 * half}, {2 * half, 0, 0}), p});
+  return p;
+}
+
 // The inside of a sphere of radius `radius` centred at the origin, reflectivity `r`.
 inline Scene sphere_inside(float radius, Rgb r, int segments = 512) {
   Scene s;
