@@ -40,6 +40,25 @@ TEST(FuzzFindings, ExrDataWindowLargerThanTheFileCanHold) {
   EXPECT_NE(message.find("cannot be stored in a file of 1819 bytes"), std::string::npos) << message;
 }
 
+// image: an EXR header (186 bytes) whose fourth attribute declares 846753634 bytes; OpenEXR
+// allocated the declared size before reading the value (1.6 s of CPU per input under ASan; a
+// 1 GB string attribute took 4 s without it, tests/image). Sizes are checked against the file first.
+TEST(FuzzFindings, ExrAttributeLargerThanTheFile) {
+  const std::string path = regression("image", "timeout-exr-attribute-846753634-bytes-in-186-bytes.exr");
+  const std::string message = refusal([&] { read_image(path); });
+  EXPECT_NE(message.find("EXR attribute 'displayWin' (dow) at byte 186 declares 846753634 bytes, but the file has 0 left"),
+            std::string::npos) << message;
+}
+
+// image: a box2i attribute declaring 272 bytes: OpenEXR reads the type's 16 and parses the rest of
+// the value as further attributes, one of which declared a huge unknown-type value (over 0.1 s
+// per input under ASan). A fixed-size type must declare its own size.
+TEST(FuzzFindings, ExrFixedSizeAttributeDeclaringAnotherSize) {
+  const std::string path = regression("image", "slow-exr-box2i-declaring-272-bytes.exr");
+  const std::string message = refusal([&] { read_image(path); });
+  EXPECT_NE(message.find("(box2i) at byte 192 declares 272 bytes; the type has 16"), std::string::npos) << message;
+}
+
 // texture: an uncompressed 24-bit BMP declaring 16515070 x 2 texels in 2036 bytes, within the
 // 16384-texels-per-byte allowance meant for PNG; stb_image zero-filled 100 MB, then 400 MB of
 // texels were converted (1 s, 13 s under ASan).

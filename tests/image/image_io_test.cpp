@@ -5,11 +5,14 @@
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfOutputFile.h>
+#include <OpenEXR/ImfStringAttribute.h>
 #include <gtest/gtest.h>
 #include <png.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 
@@ -220,6 +223,45 @@ TEST(ImageIo, TruncatedExrThrowsInputError) {
       FAIL() << "truncated to " << size << " bytes was accepted";
     } catch (const InputError& e) {
       EXPECT_EQ(e.file(), dir.file("cut.exr"));
+    }
+  }
+}
+
+// A header attribute that declares more bytes than the file has left is refused, naming it, before
+// OpenEXR allocates the declared size (fuzzing: a 1,434-byte file declared an 847 MB attribute).
+TEST(ImageIo, ExrAttributeLargerThanTheFileIsRefused) {
+  test::TempDir dir;
+  {
+    Imf::Header header(2, 2);
+    header.insert("note", Imf::StringAttribute(std::string(64, 'x')));
+    header.channels().insert("Y", Imf::Channel(Imf::FLOAT));
+    std::vector<float> y(4, 0.5f);
+    Imf::FrameBuffer frame;
+    frame.insert("Y", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(y.data()), sizeof(float), 2 * sizeof(float)));
+    Imf::OutputFile file(dir.file("note.exr").c_str(), header);
+    file.setFrameBuffer(frame);
+    file.writePixels(2);
+  }
+  EXPECT_EQ(read_image(dir.file("note.exr")).at(0, 1, 1), Rgb(0.5f)) << "an honest attribute reads";
+  std::vector<char> bytes = read_bytes(dir.file("note.exr"));
+  const std::string key("note\0string\0", 12);
+  const auto at = std::search(bytes.begin(), bytes.end(), key.begin(), key.end());
+  ASSERT_NE(at, bytes.end());
+  const size_t size_at = size_t(at - bytes.begin()) + key.size();
+  for (const int32_t declared : {int32_t(1) << 30, int32_t(-5)}) {
+    std::memcpy(&bytes[size_at], &declared, sizeof declared);  // little-endian, as EXR stores it
+    write_bytes(dir.file("lying.exr"), bytes, bytes.size());
+    const std::clock_t start = std::clock();
+    try {
+      read_image(dir.file("lying.exr"));
+      ADD_FAILURE() << "an attribute of " << declared << " bytes was accepted";
+    } catch (const InputError& e) {
+      // Refused from the header alone: OpenEXR filling a 1 GB string took 7 s of CPU.
+      EXPECT_LT(double(std::clock() - start) / CLOCKS_PER_SEC, 1.0) << declared;
+      EXPECT_EQ(e.file(), dir.file("lying.exr"));
+      const std::string message = e.what();
+      EXPECT_NE(message.find("attribute 'note'"), std::string::npos) << message;
+      EXPECT_NE(message.find("declares " + std::to_string(declared) + " bytes"), std::string::npos) << message;
     }
   }
 }
