@@ -87,43 +87,71 @@ class RayStream {
 // leaving points pushed close together (the rays of a few hit points): on ambient-occlusion rays
 // bench/ao_probe.cpp measured this 1.4-2.6x rtcOccluded1 and 1.1-1.8x rtcOccluded1M streams on
 // scenes of 32 to 1M triangles, and the packets answer as single rays do (no difference in 60 M
-// rays). A ray carries a caller's tag (the sample or the ray index it stands for), because the
-// answers come back in packet order: for_each(f) calls f(tag, occluded) once per ray.
+// rays). Answers come back in packet order, so a ray is found again by the caller's tag
+// (for_each(f) calls f(tag, occluded) once per ray) or by the slot push_from_point() returned for
+// it (occluded(slot)).
 class OcclusionStream {
  public:
+  // How push_from_point() fills packets: 16 rays at a time with AVX-512 where the CPU has it, or
+  // ray by ray; the same packets either way (the choice is for tests and for the benchmark).
+  enum class PushLoop { kFastest, kScalar };
+  OcclusionStream() : OcclusionStream(PushLoop::kFastest) {}
+  explicit OcclusionStream(PushLoop loop);
   void clear() {
-    packet_count_ = 0;
+    packet_count_ = closed_ = 0;
     open_.fill(Open{});
     size_ = 0;
   }
   size_t size() const { return size_; }
   void push(const Ray& ray, uint32_t tag);
-  // After RayScene::occluded(stream).
+  // The n rays of one surface point with geometric normal `normal`: ray k has direction (x[k],
+  // y[k], z[k]) and leaves from `above` where dot(normal, direction) >= 0, else from `below` (so
+  // above = offset_origin(p, normal) and below = offset_origin(p, -normal) give spawn_ray's rays),
+  // all up to `tmax`, all tagged `tag`; ray k's slot goes to slots[k]. The same packets as n
+  // push() calls, for a fraction of their cost (the many rays of ambient occlusion).
+  void push_from_point(const Vec3& above, const Vec3& below, const Vec3& normal, const float* x, const float* y,
+                       const float* z, uint32_t n, float tmax, uint32_t tag, uint32_t* slots);
+  // After RayScene::occluded(stream): the answers, by tag in packet order or by slot.
   template <typename F>
   void for_each(F&& f) const;
+  bool occluded(uint32_t slot) const { return packets_[slot / kWidth].tfar[slot % kWidth] < 0.0f; }
 
  private:
   friend class RayScene;
   static constexpr uint32_t kWidth = 16;
+  static constexpr uint32_t kOctants = 8;
   // The packet an octant's rays go to and its lanes filled (kWidth: none open).
   struct Open {
     uint32_t packet = 0, fill = kWidth;
   };
-  void open_packet(Open& open);  // out of line: once per kWidth rays
-  void close_packets();          // records the open packets' fill, before tracing
+  static uint32_t octant(float x, float y, float z) {
+    return unsigned(x < 0) | unsigned(y < 0) << 1 | unsigned(z < 0) << 2;
+  }
+  void reserve(uint32_t packets);  // out of line: grows the packets, so pushes never reallocate
+  // push_from_point's loop, ray by ray or 16 rays at a time (AVX-512); the same packets.
+  void push_rays(const Vec3& above, const Vec3& below, const Vec3& normal, const float* x, const float* y,
+                 const float* z, uint32_t n, float tmax, uint32_t tag, uint32_t* slots);
+  void push_rays_avx512(const Vec3& above, const Vec3& below, const Vec3& normal, const float* x, const float* y,
+                        const float* z, uint32_t n, float tmax, uint32_t tag, uint32_t* slots);
+  void close_packets();            // records every packet's fill, before tracing
   // Packets in use: the first packet_count_ (the vectors only grow, so a warm stream never
   // clears memory it is about to overwrite).
   std::vector<RTCRay16> packets_;
   std::vector<uint32_t> fill_;  // per packet: its rays, lanes 0 .. fill - 1 (once closed)
   uint32_t packet_count_ = 0;
-  std::array<Open, 8> open_{};  // per direction octant
+  uint32_t closed_ = 0;  // packets whose fill_ close_packets() has recorded
+  std::array<Open, kOctants> open_{};  // per direction octant
   size_t size_ = 0;
+  bool avx512_;  // push_from_point() uses push_rays_avx512()
 };
 
 inline void OcclusionStream::push(const Ray& ray, uint32_t tag) {
   const Vec3& d = ray.direction;
-  Open& open = open_[unsigned(d.x < 0) | unsigned(d.y < 0) << 1 | unsigned(d.z < 0) << 2];
-  if (open.fill == kWidth) open_packet(open);
+  Open& open = open_[octant(d.x, d.y, d.z)];
+  if (open.fill == kWidth) {
+    if (packet_count_ == packets_.size()) reserve(packet_count_ + 1);
+    open = Open{packet_count_++, 0};
+  }
   RTCRay16& r = packets_[open.packet];
   const uint32_t i = open.fill++;
   r.org_x[i] = ray.origin.x;

@@ -26,7 +26,8 @@ void AoIntegrator::trace_many(const CameraSample* samples, size_t count, Rgb* ao
     OcclusionStream ao;
     std::vector<Vec2> u;
     std::vector<float> dx, dy, dz;
-    std::vector<uint32_t> open;  // per sample: its unoccluded AO rays
+    std::vector<uint32_t> slots;  // per sample that hits: its AO rays' slots in the stream
+    std::vector<uint8_t> hit;     // per sample: whether its camera ray hit (and so has AO rays)
   };
   thread_local Scratch s;
   const RayScene& scene = in_.scene;
@@ -38,11 +39,14 @@ void AoIntegrator::trace_many(const CameraSample* samples, size_t count, Rgb* ao
   const uint32_t n = sampler_->count();
   s.u.resize(n);
   s.dx.resize(n), s.dy.resize(n), s.dz.resize(n);
+  s.slots.resize(count * n);
+  s.hit.resize(count);
   OcclusionStream& ao = s.ao;
   ao.clear();
   for (size_t i = 0; i < count; ++i) {
     Hit hit;
-    if (!s.camera.hit(i, &hit)) continue;
+    s.hit[i] = s.camera.hit(i, &hit);
+    if (!s.hit[i]) continue;
     // surface() already turns both normals towards the viewer, as pbrt's FaceForward does.
     const SurfacePoint sp = scene.surface(samples[i].ray, hit);
     // AO counts open rays: their order is free, so the sampler may skip its index permutation.
@@ -50,19 +54,20 @@ void AoIntegrator::trace_many(const CameraSample* samples, size_t count, Rgb* ao
     cosine_directions(Frame(sp.shading_normal), s.u.data(), n, s.dx.data(), s.dy.data(), s.dz.data());
     // spawn_ray's two origins, off the side of the geometric normal each direction leaves by.
     const Vec3 ng = sp.geometric_normal;
-    const Vec3 above = offset_origin(sp.position, ng), below = offset_origin(sp.position, -ng);
-    for (uint32_t k = 0; k < n; ++k) {
-      const Vec3 dir(s.dx[k], s.dy[k], s.dz[k]);
-      ao.push(Ray{dot(ng, dir) >= 0 ? above : below, dir, max_distance_}, static_cast<uint32_t>(i));
-    }
+    ao.push_from_point(offset_origin(sp.position, ng), offset_origin(sp.position, -ng), ng, s.dx.data(), s.dy.data(),
+                       s.dz.data(), n, max_distance_, static_cast<uint32_t>(i), &s.slots[i * n]);
   }
   scene.occluded(ao);
   counts.obscurance += ao.size();
-  s.open.assign(count, 0);
-  ao.for_each([&](uint32_t i, bool occluded) { s.open[i] += !occluded; });
   // With cosine sampling pbrt's weight cos / (pi pdf) is exactly 1 per unoccluded ray (and a
   // sample that hits nothing adds 0).
-  for (size_t i = 0; i < count; ++i) aovs[i] += Rgb(static_cast<float>(s.open[i]) / n);
+  for (size_t i = 0; i < count; ++i) {
+    if (!s.hit[i]) continue;
+    const uint32_t* slots = &s.slots[i * n];
+    uint32_t open = 0;
+    for (uint32_t k = 0; k < n; ++k) open += !ao.occluded(slots[k]);
+    aovs[i] += Rgb(static_cast<float>(open) / n);
+  }
 }
 
 }  // namespace obscura
