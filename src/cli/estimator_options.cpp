@@ -67,10 +67,18 @@ void EstimatorOptions::add_to(CLI::App& app, const std::string& default_sampler)
       ->check(CLI::IsMember(nondiffuse_policy_names()));
   add_number(app, "--translucent-occluder", translucent_occluder,
              "R(Q) of a translucent occluder as a fraction of Rave, 0 (black) to 1 (Rave); default 0.5");
-  app.add_option("--ambient", ambient, "Ambient term (4.6): " + join(ambient_mode_names()) + " (default " + d.ambient + ")")
+  app.add_option("--ambient", ambient,
+                 "Ambient term (4.6, 8.3.2): " + join(ambient_mode_names()) + " (default " + d.ambient +
+                     "; lightshot: one IA measured from light paths; local: IA per region and orientation)")
       ->check(CLI::IsMember(ambient_mode_names()));
+  add_number(app, "--ambient-cells", ambient_cells,
+             "--ambient local: grid cells along the scene's largest extent, 1 to " + std::to_string(kMaxAmbientCells) +
+                 " (default " + std::to_string(d.ambient_cells) + ")");
   add_number(app, "--lightshot-paths", lightshot_paths,
-             "Light paths shot for --ambient lightshot / --expand-direct (default " + std::to_string(d.lightshot_paths) + ")");
+             "Light paths shot for --ambient lightshot/local and --expand-direct (default: as many as --lightshot-error asks)");
+  add_number(app, "--lightshot-error", lightshot_error,
+             "Relative standard error of the light-shot IA (and of the local cells' light) the path count aims at (default " +
+                 format_number(d.lightshot_error) + ")");
   app.add_flag("--expand-direct", expand_direct,
                "Important secondary reflectors (4.4): virtual point lights from light-shot first hits add the first bounce; IA keeps the later ones");
   add_number(app, "--vpls", vpls, "Virtual point lights for --expand-direct (default " + std::to_string(d.vpls) + ")");
@@ -91,6 +99,8 @@ void EstimatorOptions::apply(ObscuranceSettings& obscurance, RenderSettings& ren
   if (translucent_occluder) obscurance.translucent_occluder = *translucent_occluder;
   if (ambient) obscurance.ambient = *ambient;
   if (lightshot_paths) obscurance.lightshot_paths = *lightshot_paths;
+  if (lightshot_error) obscurance.lightshot_error = *lightshot_error;
+  if (ambient_cells) obscurance.ambient_cells = *ambient_cells;
   if (expand_direct) obscurance.expand_direct = true;
   if (vpls) obscurance.vpls = *vpls;
   if (vpl_samples) obscurance.vpl_samples = *vpl_samples;

@@ -20,7 +20,8 @@ struct EstimatorOptions {
   std::optional<std::string> nondiffuse;
   std::optional<float> translucent_occluder;
   std::optional<std::string> ambient;
-  std::optional<uint32_t> lightshot_paths, vpls, vpl_samples;
+  std::optional<uint32_t> lightshot_paths, vpls, vpl_samples, ambient_cells;
+  std::optional<float> lightshot_error;
   bool expand_direct = false;
 
   // `default_sampler` only names the default in the help text.

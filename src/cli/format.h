@@ -21,6 +21,13 @@ inline std::string format_count(uint64_t n) {
   return buf;
 }
 
+// 0.01 -> "0.01", 16 -> "16": a default value for a help text.
+inline std::string format_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
 // {"a", "b", "c"} -> "a, b, c" (or "a|b|c" with separator "|"): registry names for help texts.
 inline std::string join(const std::vector<std::string>& names, const std::string& separator = ", ") {
   std::string out;

@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "cli/commands.h"
+#include "cli/format.h"
 #include "cli/number_options.h"
 #include "cli/scene_setup.h"
 #include "accel/embree_device.h"
@@ -19,12 +20,15 @@ namespace {
 struct InfoOptions {
   std::string scene;
   bool json = false;
-  uint32_t lightshot_paths = 100000;
+  std::optional<uint32_t> lightshot_paths, ambient_cells;
+  std::optional<float> lightshot_error;
 };
 
 int run_info(const InfoOptions& o) {
-  ObscuranceSettings shooting;  // render's --lightshot-paths, with the same check
+  ObscuranceSettings shooting;  // render's --lightshot-paths etc., with the same checks
   shooting.lightshot_paths = o.lightshot_paths;
+  if (o.lightshot_error) shooting.lightshot_error = *o.lightshot_error;
+  if (o.ambient_cells) shooting.ambient_cells = *o.ambient_cells;
   validate(shooting);
   const LoadedScene loaded = load_for_command(o.scene);
   const Scene& scene = loaded.scene;
@@ -57,8 +61,27 @@ int run_info(const InfoOptions& o) {
     return resolve_ambient(ray_scene, settings, loaded.render.seed, &unused);
   };
   const AmbientTerm with_cb = ambient_used(true), without_cb = ambient_used(false);
-  // Light shooting (4.6) beside the analytic eq. 3.3 / 4.2 estimate.
-  const LightShotAmbient shot = shoot_from_lights(ray_scene, o.lightshot_paths, 0, 0);
+  // The light-shot and local terms (4.6, 8.3.2) beside them, with the scene's estimator settings
+  // and this command's shooting options, in both colour-bleeding modes.
+  struct Measured {
+    std::optional<LightShotAmbient> shot;
+    std::shared_ptr<const AmbientField> field;
+  } measured[2];
+  for (int cb = 0; cb < 2; ++cb) {
+    ObscuranceSettings settings = loaded.obscurance;
+    settings.color_bleeding = cb == 1;
+    settings.ambient = "local";
+    settings.ambient_intensity.reset();
+    settings.lightshot_paths = o.lightshot_paths ? o.lightshot_paths : loaded.obscurance.lightshot_paths;
+    if (o.lightshot_error) settings.lightshot_error = *o.lightshot_error;
+    if (o.ambient_cells) settings.ambient_cells = *o.ambient_cells;
+    resolve_ambient(ray_scene, settings, loaded.render.seed, &measured[cb].shot, &measured[cb].field);
+  }
+  const LightShotAmbient& shot = *measured[1].shot;
+  const AmbientField& field_cb = *measured[1].field, &field_no_cb = *measured[0].field;
+  nlohmann::json lightshot = to_json(shot);
+  lightshot["color_bleeding"] = field_cb.to_json();
+  lightshot["no_color_bleeding"] = field_no_cb.to_json();
   nlohmann::json info = {
       {"scene", scene.source},
       {"objects", scene.objects.size()},
@@ -74,7 +97,7 @@ int run_info(const InfoOptions& o) {
               {"no_color_bleeding", to_json_array(without_cb.ambient_intensity)}}},
       {"IA_source", ambient_source_name(with_cb.source)},
       {"default_dmax", default_dmax(bounds)},
-      {"lightshot", to_json(shot)},
+      {"lightshot", lightshot},
       {"warnings", scene.warnings.summary()}};
   if (o.json) {
     std::printf("%s\n", info.dump(2).c_str());
@@ -103,12 +126,22 @@ int run_info(const InfoOptions& o) {
               without_cb.ambient_intensity.r, without_cb.ambient_intensity.g, without_cb.ambient_intensity.b,
               ambient_source_name(with_cb.source));
   if (shot.valid()) {
-    std::printf("light shot   %u paths: Rave (%.4f %.4f %.4f), IA (%.4f %.4f %.4f) with colour bleeding, "
-                "(%.4f %.4f %.4f) without; area reached %.6g of %.6g\n",
-                shot.paths, shot.average_reflectivity.r, shot.average_reflectivity.g, shot.average_reflectivity.b,
-                shot.ambient_intensity.r, shot.ambient_intensity.g, shot.ambient_intensity.b,
-                shot.ambient_intensity_no_color_bleeding.r, shot.ambient_intensity_no_color_bleeding.g,
-                shot.ambient_intensity_no_color_bleeding.b, shot.area_reached, shot.total_area);
+    std::printf("light shot   %u paths (%llu arrivals after a bounce), Rave (%.4f %.4f %.4f)\n", shot.paths,
+                static_cast<unsigned long long>(field_cb.arrivals()), shot.average_reflectivity.r,
+                shot.average_reflectivity.g, shot.average_reflectivity.b);
+    for (const auto& [name, f] : {std::pair<const char*, const AmbientField*>{"with colour bleeding", &field_cb},
+                                  {"without", &field_no_cb}}) {
+      const Rgb ia = f->global(), se = f->global_error();
+      std::printf("  IA         (%.4f %.4f %.4f) +- (%.4f %.4f %.4f) %s; local IA %.4f .. %.4f (5-95 %%: %.4f .. %.4f)\n",
+                  ia.r, ia.g, ia.b, se.r, se.g, se.b, name, (f->range().min.r + f->range().min.g + f->range().min.b) / 3,
+                  (f->range().max.r + f->range().max.g + f->range().max.b) / 3, f->range().p05, f->range().p95);
+    }
+    const std::array<uint32_t, 3> cells = field_cb.dimensions();
+    std::printf("  reached    %.6g +- %.2g of %.6g (surface sides, %llu area samples); local cells %u x %u x %u of %.4g, "
+                "cell light error %.1f %%\n",
+                field_cb.area_reached(), field_cb.area_reached_error(), field_cb.total_area(),
+                static_cast<unsigned long long>(field_cb.area_samples()), cells[0], cells[1], cells[2],
+                field_cb.cell_size(), 100 * field_cb.local_error());
   } else {
     std::printf("light shot   no light reached any surface\n");
   }
@@ -123,7 +156,13 @@ Command add_info_command(CLI::App& app) {
   CLI::App* c = app.add_subcommand("info", "Print a scene's triangles, bounds, materials, lights, Rave and IA");
   c->add_option("scene", o->scene, "Scene: builtin:NAME, a .json scene, or a mesh file")->required();
   c->add_flag("--json", o->json, "Print JSON");
-  add_number(*c, "--lightshot-paths", o->lightshot_paths, "Light paths for the light-shot ambient term (default 100000)");
+  const ObscuranceSettings d;
+  add_number(*c, "--lightshot-paths", o->lightshot_paths,
+             "Light paths for the light-shot and local ambient terms (default: as many as --lightshot-error asks)");
+  add_number(*c, "--lightshot-error", o->lightshot_error,
+             "Relative standard error the light-shot path count aims at (default " + format_number(d.lightshot_error) + ")");
+  add_number(*c, "--ambient-cells", o->ambient_cells,
+             "Local ambient term: grid cells along the scene's largest extent (default " + std::to_string(d.ambient_cells) + ")");
   return [o] { return run_info(*o); };
 }
 

@@ -118,6 +118,17 @@ int run_render(const RenderOptions& o) {
                format_count(result.rays.camera).c_str(), format_count(result.rays.shadow).c_str(),
                format_count(result.rays.obscurance).c_str(), format_count(result.rays.specular).c_str(),
                format_count(result.rays.bounce).c_str(), mrays);
+  if (result.ambient_field && result.lightshot) {
+    const AmbientField& f = *result.ambient_field;
+    const Rgb ia = f.global(), se = f.global_error();
+    std::fprintf(stderr,
+                 "obscura: ambient %s: %u light paths, IA (%.4f %.4f %.4f) +- (%.4f %.4f %.4f)%s, %.3f s\n",
+                 obscurance.ambient.c_str(), result.lightshot->paths, ia.r, ia.g, ia.b, se.r, se.g, se.b,
+                 result.ambient_source == AmbientSource::kLocal
+                     ? (", local " + format_number(f.range().p05) + " .. " + format_number(f.range().p95) + " (5-95 %)").c_str()
+                     : "",
+                 result.ambient_seconds);
+  }
   if (obscurance.target_error && render.integrator == "obscurance") {
     const nlohmann::json a = result.rays.adaptive_json(obscurance.rays);
     std::fprintf(stderr,
@@ -172,6 +183,11 @@ int run_render(const RenderOptions& o) {
         {"outputs", outputs},
         {"settings", {{"render", to_json(render)}, {"obscurance", to_json(obscurance)}}}};
     if (result.lightshot) stats["lightshot"] = to_json(*result.lightshot);
+    stats["IA_source"] = ambient_source_name(result.ambient_source);
+    if (result.ambient_field) {
+      stats["ambient_field"] = result.ambient_field->to_json();
+      stats["ambient_seconds"] = result.ambient_seconds;
+    }
     if (obscurance.target_error) stats["adaptive"] = result.rays.adaptive_json(obscurance.rays);
     if (result.sparse) stats["sparse"] = sparse_json;
     write_file_atomically(o.stats_json, stats.dump(2) + "\n");

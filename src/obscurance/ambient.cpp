@@ -24,6 +24,7 @@ const char* ambient_source_name(AmbientSource source) {
   switch (source) {
     case AmbientSource::kOverride: return "override";
     case AmbientSource::kLightShot: return "light shot";
+    case AmbientSource::kLocal: return "local";
     case AmbientSource::kOpenAmbient: return "open ambient";
     case AmbientSource::kAnalytic: return "analytic";
   }

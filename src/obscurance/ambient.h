@@ -9,8 +9,9 @@
 namespace obscura {
 
 // Where a term's IA came from, in the order resolve_ambient (render/ambient_term.h) prefers them.
-enum class AmbientSource { kOverride, kLightShot, kOpenAmbient, kAnalytic };
-const char* ambient_source_name(AmbientSource source);  // "override", "light shot", "open ambient", "analytic"
+// kLocal: IA varies per point (render/ambient_field.h); the term's IA is then the light-shot one.
+enum class AmbientSource { kOverride, kLightShot, kLocal, kOpenAmbient, kAnalytic };
+const char* ambient_source_name(AmbientSource source);  // "override", "light shot", "local", "open ambient", "analytic"
 
 struct AmbientTerm {
   Rgb average_reflectivity;  // Rave: area-weighted diffuse reflectivity of every surface

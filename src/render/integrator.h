@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "accel/ray_scene.h"
+#include "render/ambient_field.h"
 #include "render/light_set.h"
 #include "render/light_shooting.h"
 #include "render/ray_counts.h"
@@ -27,6 +28,9 @@ struct IntegratorInputs {
   Rgb ambient_intensity;       // IA, computed or given
   const std::vector<VirtualPointLight>* vpls = nullptr;  // --expand-direct (4.4), else null
   const PixelObscuranceCache* sparse = nullptr;           // --sparse (8.3.1): first-hit W per pixel, else null
+  const AmbientField* ambient_field = nullptr;            // --ambient local (8.3.2): IA per point, else null
+  // IA at a point facing `n`: the field's where there is one, else ambient_intensity.
+  Rgb ambient_at(Vec3 p, Vec3 n) const { return ambient_field ? ambient_field->at(p, n) : ambient_intensity; }
 };
 
 // One camera ray: the pixel and sample index seed every decision along its path.

@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 
+#include <tbb/parallel_for.h>
+
 #include "core/frame.h"
 #include "core/json_values.h"
 #include "geometry/lobes.h"
@@ -27,9 +29,22 @@ struct Source {
   float power;  // mean over channels, flux / pi
 };
 
+// What one chunk of paths adds up; chunks are merged in path order.
+struct ChunkTally {
+  double e[3] = {0, 0, 0}, r[3] = {0, 0, 0};          // every hit
+  double e_later[3] = {0, 0, 0}, r_later[3] = {0, 0, 0};  // second and later hits
+  uint64_t hits = 0, rays = 0;
+  std::vector<VirtualPointLight> vpls;
+  std::vector<PhotonArrival> arrivals;
+};
+
+constexpr uint32_t kChunkPaths = 4096;
+constexpr uint32_t kChunksPerWave = 32;  // bounds the arrivals held at once
+
 }  // namespace
 
-LightShotAmbient shoot_from_lights(const RayScene& scene, uint32_t paths, uint64_t seed, uint32_t vpl_count) {
+LightShotAmbient shoot_from_lights(const RayScene& scene, uint32_t paths, uint64_t seed, uint32_t vpl_count,
+                                   const PhotonSink& sink) {
   const auto start = std::chrono::steady_clock::now();
   const Scene& s = scene.scene();
   const LightSet lights(scene);
@@ -46,21 +61,13 @@ LightShotAmbient shoot_from_lights(const RayScene& scene, uint32_t paths, uint64
   const float radius = bounds.empty() ? 1.0f : 0.5f * length(bounds.diagonal()) * 1.01f;
   for (uint32_t i = 0; i < s.directional_lights.size(); ++i)
     sources.push_back({Source::kDirectional, i, mean(s.directional_lights[i].irradiance) * radius * radius});
-
-  std::vector<std::vector<uint8_t>> reached(s.objects.size());
-  for (size_t o = 0; o < s.objects.size(); ++o) {
-    reached[o].assign(s.objects[o].mesh.triangle_count(), 0);
-    out.total_area += s.objects[o].mesh.area();
-  }
   std::vector<double> weights;
   for (const Source& src : sources) weights.push_back(src.power);
   if (sources.empty()) return out;
   const Distribution1D choose(weights);
-
-  double e[3] = {0, 0, 0}, r[3] = {0, 0, 0};          // every hit
-  double e_later[3] = {0, 0, 0}, r_later[3] = {0, 0, 0};  // second and later hits
   const uint32_t vpls = std::min(vpl_count, out.paths);
-  for (uint32_t k = 0; k < out.paths; ++k) {
+
+  auto shoot_path = [&](uint32_t k, ChunkTally& t) {
     const uint64_t path_key = hash_combine(seed, k);
     // The sampler's named dimensions per bounce (sampling/sampler.h), each with a 1-D stream
     // apart from its 2-D pair, as Sampler::get_1d and get_2d: three hashed numbers per dimension.
@@ -92,26 +99,26 @@ LightShotAmbient shoot_from_lights(const RayScene& scene, uint32_t paths, uint64
       ray = Ray{origin, d.direction};
       w = d.irradiance * (radius * radius / pmf);
     }
-    ++out.rays;
+    ++t.rays;
     for (uint32_t bounce = 1; bounce <= kMaxBounces; ++bounce) {
       Hit hit;
       if (!scene.intersect(ray, &hit)) break;
       const SurfacePoint sp = scene.surface(ray, hit);
       const Material& m = scene.material(sp.material);
       if (!m.two_sided && !sp.front_face) break;
-      ++out.hits;
-      reached[hit.object][hit.triangle] = 1;
+      ++t.hits;
+      if (sink) t.arrivals.push_back({sp.position, sp.geometric_normal, w, k, bounce});
       const Rgb rd = m.diffuse_reflectivity(sp.uv);
       for (int c = 0; c < 3; ++c) {
-        e[c] += w[c];
-        r[c] += double(w[c]) * rd[c];
+        t.e[c] += w[c];
+        t.r[c] += double(w[c]) * rd[c];
         if (bounce > 1) {
-          e_later[c] += w[c];
-          r_later[c] += double(w[c]) * rd[c];
+          t.e_later[c] += w[c];
+          t.r_later[c] += double(w[c]) * rd[c];
         }
       }
       if (bounce == 1 && k < vpls && !rd.is_black())
-        out.vpls.push_back({sp.position, sp.shading_normal, w * rd / float(vpls)});
+        t.vpls.push_back({sp.position, sp.shading_normal, w * rd / float(vpls)});
       // One lobe by its fraction; Russian roulette by the lobe's colour.
       const Rgb tint = m.tint(sp.uv);
       Vec3 dir, ng = sp.geometric_normal;
@@ -140,22 +147,34 @@ LightShotAmbient shoot_from_lights(const RayScene& scene, uint32_t paths, uint64
       if (!(q > 0) || u1(bounce, Dim::RussianRoulette) >= q) break;
       w = w * lobe / q;
       ray = spawn_ray(sp.position, ng, dir);
-      ++out.rays;
+      ++t.rays;
+    }
+  };
+
+  double e[3] = {0, 0, 0}, r[3] = {0, 0, 0}, e_later[3] = {0, 0, 0}, r_later[3] = {0, 0, 0};
+  const uint32_t chunks = (out.paths + kChunkPaths - 1) / kChunkPaths;
+  std::vector<ChunkTally> wave;
+  for (uint32_t first = 0; first < chunks; first += kChunksPerWave) {
+    const uint32_t count = std::min(kChunksPerWave, chunks - first);
+    wave.assign(count, ChunkTally{});
+    tbb::parallel_for(uint32_t(0), count, [&](uint32_t i) {
+      const uint32_t k0 = (first + i) * kChunkPaths, k1 = std::min(out.paths, k0 + kChunkPaths);
+      for (uint32_t k = k0; k < k1; ++k) shoot_path(k, wave[i]);
+    });
+    for (ChunkTally& t : wave) {  // in path order
+      for (int c = 0; c < 3; ++c) {
+        e[c] += t.e[c], r[c] += t.r[c];
+        e_later[c] += t.e_later[c], r_later[c] += t.r_later[c];
+      }
+      out.hits += t.hits;
+      out.rays += t.rays;
+      out.vpls.insert(out.vpls.end(), t.vpls.begin(), t.vpls.end());
+      if (sink && !t.arrivals.empty()) sink(t.arrivals.data(), t.arrivals.size());
     }
   }
-  for (size_t o = 0; o < s.objects.size(); ++o)
-    for (size_t t = 0; t < reached[o].size(); ++t)
-      if (reached[o][t]) out.area_reached += s.objects[o].mesh.triangle_area(t);
-  if (out.valid()) {
-    const double k = out.paths;
-    for (int c = 0; c < 3; ++c) {
-      out.average_reflectivity[c] = e[c] > 0 ? float(r[c] / e[c]) : 0.0f;
-      out.ambient_intensity[c] = float(e[c] / k / out.area_reached);
-      out.ambient_intensity_no_color_bleeding[c] = float(r[c] / k / out.area_reached);
-      out.later_average_reflectivity[c] = e_later[c] > 0 ? float(r_later[c] / e_later[c]) : 0.0f;
-      out.later_ambient_intensity[c] = float(e_later[c] / k / out.area_reached);
-      out.later_ambient_intensity_no_color_bleeding[c] = float(r_later[c] / k / out.area_reached);
-    }
+  for (int c = 0; c < 3; ++c) {
+    out.average_reflectivity[c] = e[c] > 0 ? float(r[c] / e[c]) : 0.0f;
+    out.later_average_reflectivity[c] = e_later[c] > 0 ? float(r_later[c] / e_later[c]) : 0.0f;
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
@@ -163,13 +182,7 @@ LightShotAmbient shoot_from_lights(const RayScene& scene, uint32_t paths, uint64
 
 nlohmann::json to_json(const LightShotAmbient& shot) {
   return {{"Rave", to_json_array(shot.average_reflectivity)},
-          {"IA", {{"color_bleeding", to_json_array(shot.ambient_intensity)},
-                  {"no_color_bleeding", to_json_array(shot.ambient_intensity_no_color_bleeding)}}},
           {"Rave_later_hits", to_json_array(shot.later_average_reflectivity)},
-          {"IA_later_hits", {{"color_bleeding", to_json_array(shot.later_ambient_intensity)},
-                             {"no_color_bleeding", to_json_array(shot.later_ambient_intensity_no_color_bleeding)}}},
-          {"area_reached", shot.area_reached},
-          {"total_area", shot.total_area},
           {"paths", shot.paths},
           {"hits", shot.hits},
           {"rays", shot.rays},

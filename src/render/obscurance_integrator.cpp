@@ -166,7 +166,7 @@ void ObscuranceIntegrator::trace_path(const CameraSample& cs, uint32_t index, Rg
         const InnerObscuranceEstimate g =
             estimate_inner_obscurance(scene, *inner_sampler_, sp.position, ng, ns, m.inner_dmax, element, Dim::Obscurance);
         counts.obscurance += g.traced;
-        const Rgb indirect = m.absorption * m.translucent * in_.average_reflectivity * in_.ambient_intensity * g.g;
+        const Rgb indirect = m.absorption * m.translucent * in_.average_reflectivity * in_.ambient_at(sp.position, ns) * g.g;
         light += indirect;
         if (primary) aovs[kIndirect] += indirect;
         continue;
@@ -181,20 +181,21 @@ void ObscuranceIntegrator::trace_path(const CameraSample& cs, uint32_t index, Rg
       // batch's paths are done.
       Rgb indirect(0.0f);
       Rgb cached;
+      const Rgb ia = in_.ambient_at(sp.position, ng);
       if (primary && side == 0 && in_.sparse && in_.sparse->lookup(pixel, sp, &cached)) {
         ++counts.sparse_lookups;  // W from the sparse cache: no rays
-        indirect = r * in_.ambient_intensity * cached;
+        indirect = r * ia * cached;
         aovs[kObscurance] += cached;
       } else if (adaptive_) {
         const ObscuranceEstimate w = adaptive_->estimate(sp.position, ng, ns, element, Dim::Obscurance,
                                                          *in_.obscurance.target_error, in_.obscurance.max_rays);
         counts.record_batches(w.rays / adaptive_->batch_rays());
         counts.obscurance += w.traced;
-        indirect = r_ambient * in_.ambient_intensity * w.w;
+        indirect = r_ambient * ia * w.w;
         if (primary && side == 0) aovs[kObscurance] += w.w;
       } else {
         batch.queries.push_back({sp.position, ng, ns, element});
-        batch.pending.push_back({index, r_ambient * in_.ambient_intensity, throughput, primary, side == 0});
+        batch.pending.push_back({index, r_ambient * ia, throughput, primary, side == 0});
       }
       if (in_.vpls && !r.is_black()) indirect += expanded_direct(sp.position, ng, ns, r, element, counts);
       light += direct + indirect;

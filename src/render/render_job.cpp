@@ -42,9 +42,11 @@ RenderResult render_image(const RayScene& scene, const Camera& camera, const Ren
   const auto start = std::chrono::steady_clock::now();
   const LightSet lights(scene);
   RenderResult result;
-  AmbientTerm ambient = resolve_ambient(scene, obscurance, render.seed, &result.lightshot);
+  AmbientTerm ambient = resolve_ambient(scene, obscurance, render.seed, &result.lightshot, &result.ambient_field);
+  result.ambient_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const bool vpls = obscurance.expand_direct && result.lightshot && !result.lightshot->vpls.empty();
-  if (vpls) ambient.ambient_intensity = ambient_beside_vpls(ambient, obscurance, *result.lightshot);
+  if (vpls) ambient.ambient_intensity = ambient_beside_vpls(ambient);
+  result.ambient_source = ambient.source;
   result.average_reflectivity = ambient.average_reflectivity;
   result.ambient_intensity = ambient.ambient_intensity;
   IntegratorInputs inputs{scene,
@@ -55,6 +57,7 @@ RenderResult render_image(const RayScene& scene, const Camera& camera, const Ren
                                 ambient.average_reflectivity,
                                 ambient.ambient_intensity,
                                 vpls ? &result.lightshot->vpls : nullptr};
+  if (ambient.source == AmbientSource::kLocal) inputs.ambient_field = result.ambient_field.get();
   const auto pixel_sampler = make_sampler(render.sampler, render.spp, render.seed);
   const PinholeCamera pinhole(camera, render.width, render.height);
   auto camera_ray = [&](uint64_t pixel, uint32_t s) {

@@ -22,7 +22,10 @@ struct RenderResult {
   double seconds = 0;
   uint64_t dropped_samples = 0;  // samples whose value was NaN or infinite, left out of the average
   Rgb average_reflectivity, ambient_intensity;  // the ambient term used
-  std::optional<LightShotAmbient> lightshot;    // when light shooting ran (--ambient lightshot, --expand-direct)
+  std::optional<LightShotAmbient> lightshot;    // when light shooting ran (--ambient lightshot/local, --expand-direct)
+  std::shared_ptr<const AmbientField> ambient_field;  // --ambient lightshot/local: the measured IA
+  AmbientSource ambient_source = AmbientSource::kAnalytic;
+  double ambient_seconds = 0;  // of `seconds`, light shooting and the ambient field
   // --sparse: the cache pass (its rays are also in `rays.obscurance`) and its measured error.
   std::optional<SparseStats> sparse;
   double sparse_seconds = 0;  // of `seconds`, the cache pass

@@ -60,7 +60,7 @@ std::string join(const std::vector<std::string>& names) {
 void read_settings(const nlohmann::json& j, const std::string& path, const std::string& file, ObscuranceSettings& s) {
   check_known_keys(j, path,
                    {"rays", "dmax", "rho", "color_bleeding", "average_reflectivity", "ambient_intensity", "open_ambient", "nondiffuse",
-                    "translucent_occluder", "ambient", "lightshot_paths", "expand_direct", "vpls", "vpl_samples", "target_error",
+                    "translucent_occluder", "ambient", "ambient_cells", "lightshot_paths", "lightshot_error", "expand_direct", "vpls", "vpl_samples", "target_error",
                     "max_rays", "sparse"},
                    file);
   if (j.contains("rays")) s.rays = get<uint32_t>(j, "rays", path, file);
@@ -73,7 +73,9 @@ void read_settings(const nlohmann::json& j, const std::string& path, const std::
   if (j.contains("nondiffuse")) s.nondiffuse = get<std::string>(j, "nondiffuse", path, file);
   if (j.contains("translucent_occluder")) s.translucent_occluder = get<float>(j, "translucent_occluder", path, file);
   if (j.contains("ambient")) s.ambient = get<std::string>(j, "ambient", path, file);
+  if (j.contains("ambient_cells")) s.ambient_cells = get<uint32_t>(j, "ambient_cells", path, file);
   if (j.contains("lightshot_paths")) s.lightshot_paths = get<uint32_t>(j, "lightshot_paths", path, file);
+  if (j.contains("lightshot_error")) s.lightshot_error = get<float>(j, "lightshot_error", path, file);
   if (j.contains("expand_direct")) s.expand_direct = get<bool>(j, "expand_direct", path, file);
   if (j.contains("vpls")) s.vpls = get<uint32_t>(j, "vpls", path, file);
   if (j.contains("vpl_samples")) s.vpl_samples = get<uint32_t>(j, "vpl_samples", path, file);
@@ -112,7 +114,9 @@ nlohmann::json to_json(const ObscuranceSettings& s) {
   j["nondiffuse"] = s.nondiffuse;
   j["translucent_occluder"] = s.translucent_occluder;
   j["ambient"] = s.ambient;
-  j["lightshot_paths"] = s.lightshot_paths;
+  j["ambient_cells"] = s.ambient_cells;
+  if (s.lightshot_paths) j["lightshot_paths"] = *s.lightshot_paths;
+  j["lightshot_error"] = s.lightshot_error;
   j["expand_direct"] = s.expand_direct;
   j["vpls"] = s.vpls;
   j["vpl_samples"] = s.vpl_samples;
@@ -128,7 +132,7 @@ nlohmann::json to_json(const RenderSettings& s) {
           {"ao_distance", s.ao_distance}};
 }
 
-std::vector<std::string> ambient_mode_names() { return {"analytic", "lightshot"}; }
+std::vector<std::string> ambient_mode_names() { return {"analytic", "lightshot", "local"}; }
 
 NonDiffuseSettings nondiffuse_settings(const ObscuranceSettings& s) {
   NonDiffuseSettings n;
@@ -165,7 +169,12 @@ void validate(const ObscuranceSettings& s, const SettingOrigin& origin) {
   if (!(s.translucent_occluder >= 0 && s.translucent_occluder <= 1))
     throw origin.error("translucent_occluder", "translucent-occluder", "must be in [0, 1] (0 = black, 1 = Rave)");
   check_name(s.ambient, ambient_mode_names(), "ambient term", "ambient", "ambient", origin);
-  if (s.lightshot_paths == 0) throw origin.error("lightshot_paths", "lightshot-paths", "must be at least 1");
+  if (s.lightshot_paths && *s.lightshot_paths == 0)
+    throw origin.error("lightshot_paths", "lightshot-paths", "must be at least 1");
+  if (!(s.lightshot_error > 0 && s.lightshot_error < 1))
+    throw origin.error("lightshot_error", "lightshot-error", "must be in (0, 1): a relative standard error");
+  if (s.ambient_cells == 0 || s.ambient_cells > kMaxAmbientCells)
+    throw origin.error("ambient_cells", "ambient-cells", "must be between 1 and " + std::to_string(kMaxAmbientCells));
   if (s.vpls == 0) throw origin.error("vpls", "vpls", "must be at least 1");
   if (s.target_error && !(std::isfinite(*s.target_error) && *s.target_error > 0))
     throw origin.error("target_error", "target-error", "must be a positive number");

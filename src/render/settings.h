@@ -30,10 +30,15 @@ struct ObscuranceSettings {
   // Obscurance rays meeting mirrors, glass and translucent surfaces (6.2.2, obscurance/nondiffuse.h).
   std::string nondiffuse = "reflect-sum";   // reflect-distance | reflect-sum | ambient
   float translucent_occluder = 0.5f;        // R(Q) of a translucent occluder, as a fraction of Rave
-  // The ambient term (4.6): "analytic" (eq. 3.3/3.4/4.2 from areas) or "lightshot" (shot from the
-  // lights, render/light_shooting.h); explicit Rave / IA overrides win over both.
+  // The ambient term (4.6, 8.3.2): "analytic" (eq. 3.3/3.4/4.2 from areas), "lightshot" (one IA
+  // measured from paths shot from the lights, render/ambient_field.h) or "local" (IA per region
+  // and orientation from the same paths); explicit Rave / IA overrides win over all three.
   std::string ambient = "analytic";
-  uint32_t lightshot_paths = 100000;
+  uint32_t ambient_cells = 16;  // "local": grid cells along the scene's largest extent
+  // Light paths shot; unset: as many as bring the estimate's relative standard error (of the
+  // light-shot IA, and of the local cells' light with "local") to lightshot_error.
+  std::optional<uint32_t> lightshot_paths;
+  float lightshot_error = 0.01f;
   // Important secondary reflectors (4.4): virtual point lights from the light-shot first hits add
   // the first bounce at every visible distance, and IA keeps only the later bounces (obscurance
   // integrator only).
@@ -69,7 +74,7 @@ void read_settings(const nlohmann::json& j, const std::string& path, const std::
 nlohmann::json to_json(const ObscuranceSettings& s);
 nlohmann::json to_json(const RenderSettings& s);
 
-// The ambient terms of ObscuranceSettings::ambient (4.6): "analytic", "lightshot".
+// The ambient terms of ObscuranceSettings::ambient (4.6, 8.3.2): "analytic", "lightshot", "local".
 std::vector<std::string> ambient_mode_names();
 
 // The estimator's view of the non-diffuse settings (the policy name parsed; throws InputError).
@@ -78,6 +83,7 @@ NonDiffuseSettings nondiffuse_settings(const ObscuranceSettings& s);
 // Limits beyond which a setting is refused rather than attempted.
 inline constexpr uint32_t kMaxObscuranceRays = 1u << 20;  // rays per hit (and per adaptive batch)
 inline constexpr uint32_t kMaxThreads = 1024;             // Embree's thread pool crashes at 10^5
+inline constexpr uint32_t kMaxAmbientCells = 64;  // 64^3 cells x 6 orientations x 56 bytes: 88 MB
 inline constexpr uint32_t kMaxImageSide = 32768;
 inline constexpr uint64_t kMaxImagePixels = uint64_t{1} << 28;  // 16384^2: six float AOVs take 19 GB
 

@@ -1,4 +1,5 @@
 list(APPEND OBSCURA_SOURCES
+  src/render/ambient_field.cpp
   src/render/ambient_term.cpp
   src/render/ao_integrator.cpp
   src/render/integrator.cpp

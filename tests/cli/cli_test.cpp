@@ -137,15 +137,22 @@ TEST_F(Cli, NonDiffuseAndLightShotOptions) {
   EXPECT_EQ(stats["settings"]["obscurance"]["nondiffuse"], "ambient");
   EXPECT_EQ(stats["ambient"], "lightshot");
   EXPECT_EQ(stats["lightshot"]["paths"], 2000);
-  // With --expand-direct the VPLs add the first bounce: IA is the light-shot later-hit tally.
-  EXPECT_EQ(stats["IA"], stats["lightshot"]["IA_later_hits"]["color_bleeding"]);
-  EXPECT_NE(stats["IA"], stats["lightshot"]["IA"]["color_bleeding"]);
+  // With --expand-direct the VPLs add the first bounce: the measured IA counts the later arrivals.
+  EXPECT_EQ(stats["IA"], stats["ambient_field"]["IA"]);
+  EXPECT_EQ(stats["ambient_field"]["min_bounce"], 3);
+  EXPECT_EQ(stats["IA_source"], "light shot");
   EXPECT_NE(stats["IA"], stats["analytic"]["IA"]);
   const Result info = run("info builtin:cornell-aimed --json --lightshot-paths 5000");
   ASSERT_EQ(info.exit_code, 0) << info.output;
   const auto j = nlohmann::json::parse(info.output);
   EXPECT_GT(j["lightshot"]["Rave"][0].get<double>(), 2 * j["lightshot"]["Rave"][1].get<double>()) << "red wall";
-  EXPECT_GT(j["lightshot"]["area_reached"].get<double>(), 0);
+  for (const char* mode : {"color_bleeding", "no_color_bleeding"}) {
+    const auto& f = j["lightshot"][mode];
+    EXPECT_GT(f["area_reached"].get<double>(), 0);
+    EXPECT_LT(f["area_reached"].get<double>(), f["total_area"].get<double>());  // not the box's outside
+    EXPECT_GT(f["IA_standard_error"][0].get<double>(), 0);
+    EXPECT_LT(f["local_IA"]["p05"].get<double>(), f["local_IA"]["p95"].get<double>());
+  }
   EXPECT_EQ(run("render builtin:cornell-box --nondiffuse mirror").exit_code, 2);
   EXPECT_EQ(run("render builtin:cornell-box --ambient radiosity").exit_code, 2);
   EXPECT_EQ(run("render builtin:cornell-box --translucent-occluder 2").exit_code, 1);  // out of range

@@ -53,8 +53,10 @@ TEST(NonDiffuseRender, SameImageOnOneAndTwoThreads) {
       // First hits of the first 32 paths; paths that leave through the open front make none.
       EXPECT_LE(one.lightshot->vpls.size(), 32u);
       EXPECT_GT(one.lightshot->vpls.size(), 16u);
-      // The VPLs carry the first bounce, so IA keeps the later hits only.
-      EXPECT_EQ(one.ambient_intensity, one.lightshot->later_ambient_intensity);
+      // The VPLs carry the first bounce, so the measured IA counts the third and later arrivals.
+      ASSERT_TRUE(one.ambient_field);
+      EXPECT_EQ(one.ambient_field->settings().min_bounce, 3u);
+      EXPECT_EQ(one.ambient_intensity, one.ambient_field->global());
     }
   }
 }

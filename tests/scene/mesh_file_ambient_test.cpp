@@ -86,28 +86,23 @@ TEST_F(MeshFileAmbientTest, OpenPointGetsTheSameIndirectLightInBothColourBleedin
 }
 
 TEST_F(MeshFileAmbientTest, LightShootingReplacesTheFixedAmbientOfAMeshFile) {
-  // --ambient lightshot: the directional light (irradiance 2 along d) meets the square once and
-  // escapes, so IA (colour bleeding) = light arriving per area reached = 2 |d.n| / pi, and without
-  // colour bleeding R = 0.1 of that. Paths start on a disk of area pi r^2 around the bounds; the
-  // estimate's relative error is that of the fraction p of paths that hit, sqrt((1 - p) / (p K)).
+  // --ambient lightshot: the directional light meets the lone square once and escapes, and no
+  // surface receives the light it reflects, so the measured IA is 0 in both modes: the fixed 0.5
+  // of mesh files is replaced, not kept. Rave is the square's, as the light sees it.
   const Scene scene = load_scene(dark_square());
   EmbreeDevice device;
   const RayScene ray_scene(device, scene);
   ObscuranceSettings o = obscurance_of(scene);
+  ASSERT_TRUE(o.open_ambient);
   o.ambient = "lightshot";
   o.lightshot_paths = 20000;
-  const float cos_theta = 1.0f / std::sqrt(0.16f + 1.0f + 0.09f);  // d = normalize(-0.4, -1, -0.3), n = +y
-  const double r = 0.5 * std::sqrt(2.0) * 1.01;
-  const double p = cos_theta / (3.14159265358979 * r * r);
-  const double relative_error = std::sqrt((1 - p) / (p * o.lightshot_paths));
-  const double expected = 2 * cos_theta / 3.14159265358979;
   for (bool cb : {true, false}) {
     o.color_bleeding = cb;
     std::optional<LightShotAmbient> shot;
     const AmbientTerm a = resolve_ambient(ray_scene, o, 0, &shot);
     ASSERT_TRUE(shot && shot->valid());
-    const double want = cb ? expected : 0.1 * expected;
-    EXPECT_NEAR(a.ambient_intensity.r, want, 4 * relative_error * want) << (cb ? "with" : "without") << " colour bleeding";
+    EXPECT_EQ(a.source, AmbientSource::kLightShot);
+    EXPECT_EQ(a.ambient_intensity, Rgb(0.0f)) << (cb ? "with" : "without") << " colour bleeding";
     EXPECT_NEAR(a.average_reflectivity.r, 0.1f, 1e-6f);
   }
 }
