@@ -76,6 +76,8 @@ def main():
     ap.add_argument("--rounds", type=int, default=2)
     ap.add_argument("--scenes", nargs="*", default=SCENES)
     ap.add_argument("--out", default=os.path.join(HERE, "out", "ambient"))
+    ap.add_argument("--reuse-references", action="store_true",
+                    help="keep path-traced references already in --out (same size and spp) instead of rendering them")
     args = ap.parse_args()
     os.makedirs(args.out, exist_ok=True)
     exe = os.path.abspath(args.obscura)
@@ -90,9 +92,10 @@ def main():
         name = name_of(scene)
         halves = []
         for seed in (101, 102):
-            exr = os.path.join(args.out, f"{name}_ref{seed}.exr")
-            run(exe, scene, exr, exr + ".json", size + ["--integrator", "pathtrace", "--spp", str(args.ref_spp),
-                                                       "--seed", str(seed)])
+            exr = os.path.join(args.out, f"{name}_ref{seed}_{args.width}x{args.height}_{args.ref_spp}.exr")
+            if not (args.reuse_references and os.path.exists(exr)):
+                run(exe, scene, exr, exr + ".json", size + ["--integrator", "pathtrace", "--spp", str(args.ref_spp),
+                                                           "--seed", str(seed)])
             halves.append(indirect(exr))
         ref = [[(a + b) / 2 for a, b in zip(halves[0][k], halves[1][k])] for k in range(3)]
         floor = compare(halves[0], halves[1])[2] / 2

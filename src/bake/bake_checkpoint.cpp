@@ -173,7 +173,8 @@ BakeFingerprint bake_fingerprint(const Scene& scene, const nlohmann::json& setti
 
   const nlohmann::json* obscurance =
       settings.is_object() && settings.contains("obscurance") ? &settings["obscurance"] : nullptr;
-  if (obscurance && obscurance->is_object() && obscurance->value("ambient", "") == "lightshot") {
+  if (obscurance && obscurance->is_object() && (obscurance->value("ambient", "") == "lightshot" ||
+                                                  obscurance->value("ambient", "") == "local")) {
     uint64_t& h = list.add("lights");
     for (const PointLight& l : scene.point_lights) {
       const float f[] = {l.position.x, l.position.y, l.position.z, l.intensity.r, l.intensity.g, l.intensity.b};

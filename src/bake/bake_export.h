@@ -23,6 +23,7 @@ struct BakedMesh {
   std::vector<Vec3> positions, normals;
   std::vector<Rgb> obscurance;      // vertex and patch targets
   std::vector<float> ao;            // vertex and patch targets with AO
+  std::vector<Rgb> ambient;         // vertex and patch targets with --ambient local: the local IA
   std::vector<Vec2> uvs;            // the object's texture coordinates, when it has them
   std::vector<Vec2> lightmap_uvs;   // atlas target
   std::vector<uint32_t> indices;

@@ -66,6 +66,8 @@ BakeResult bake_scene(const RayScene& scene, const BakeRequest& request, BakeEle
     result.stats = run_bake(baker, result.values, job, progress);
   }
 
+  baker.fill_ambient(result.values);
+  if (const AmbientField* field = baker.ambient_field()) result.ambient_field = field->to_json();
   for (uint8_t v : result.values.valid) result.invalid += v ? 0 : 1;
   if (bake.target == BakeTarget::Atlas) result.invalid -= std::min(result.invalid, elements.unusable);
   if (bake.target_error) result.adaptive = ray_quantiles(result.values.rays);

@@ -48,6 +48,7 @@ struct BakeResult {
   BakeRunStats stats;
   float dmax = 0;
   AmbientTerm ambient;             // Rave and IA of the bake
+  nlohmann::json ambient_field;    // --ambient lightshot/local: the measured field's figures, else null
   nlohmann::json settings;         // every setting that changes a value (fingerprinted, summarised)
   size_t invalid = 0;              // elements inside geometry (atlas: not counting unusable texels)
   std::optional<Image> lightmap;   // atlas bakes: lightmap_image(), with a "sparse" layer when sparse

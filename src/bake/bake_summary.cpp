@@ -23,8 +23,10 @@ nlohmann::json bake_summary(const BakeResult& r, const Scene& scene, double buil
       {"dmax", r.dmax},
       {"Rave", to_json_array(r.ambient.average_reflectivity)},
       {"IA", to_json_array(r.ambient.ambient_intensity)},
+      {"IA_source", ambient_source_name(r.ambient.source)},
       {"outputs", outputs},
       {"settings", r.settings}};
+  if (!r.ambient_field.is_null()) summary["ambient_field"] = r.ambient_field;
   if (r.adaptive) {
     const RayQuantiles& q = *r.adaptive;
     summary["adaptive"] = {{"target_error", bake["adaptive"]["target_error"]},

@@ -23,6 +23,7 @@ void vertex_target(const TriangleMesh& mesh, size_t first, const BakeElements& e
     out.normals.push_back(elements.elements[first + v].normal);
     out.obscurance.push_back(values.obscurance[first + v]);
     if (!values.ao.empty()) out.ao.push_back(values.ao[first + v]);
+    if (!values.ambient.empty()) out.ambient.push_back(values.ambient[first + v]);
   }
 }
 
@@ -39,6 +40,7 @@ void patch_target(const TriangleMesh& mesh, size_t first, size_t last, const Bak
       out.normals.push_back(e.geometric_normal);
       out.obscurance.push_back(values.obscurance[i]);
       if (!values.ao.empty()) out.ao.push_back(values.ao[i]);
+      if (!values.ambient.empty()) out.ambient.push_back(values.ambient[i]);
     }
   }
 }

@@ -24,9 +24,9 @@ Baker::Baker(const RayScene& scene, const BakeElements& elements, const BakeSett
       elements_(elements),
       bake_(bake),
       dmax_(obscurance.dmax ? *obscurance.dmax : default_dmax(scene.bounds())),
-      ambient_([&] {  // analytic, or shot from the lights with --ambient lightshot (VPLs are not baked)
+      ambient_([&] {  // analytic, or shot from the lights with --ambient lightshot/local (VPLs are not baked)
         std::optional<LightShotAmbient> shot;
-        return resolve_ambient(scene, obscurance, render.seed, &shot);
+        return resolve_ambient(scene, obscurance, render.seed, &shot, &field_);
       }()),
       ao_from_w_(obscurance.rho == "step" && !obscurance.color_bleeding) {
   sampler_ = make_sampler(render.sampler, bake.rays, render.seed);
@@ -52,6 +52,16 @@ Baker::Baker(const RayScene& scene, const BakeElements& elements, const BakeSett
 }
 
 Baker::~Baker() = default;
+
+void Baker::fill_ambient(BakeValues& values) const {
+  values.ambient.clear();
+  if (ambient_.source != AmbientSource::kLocal || !field_) return;
+  values.ambient.resize(elements_.elements.size(), Rgb(0.0f));
+  for (size_t i = 0; i < elements_.elements.size(); ++i) {
+    const BakeElement& e = elements_.elements[i];
+    if (e.usable) values.ambient[i] = field_->at(e.position, e.normal);
+  }
+}
 
 ObscuranceEstimate Baker::estimate_patch(size_t index, uint32_t rays, float* ao) const {
   const BakeElement& e = elements_.elements[index];

@@ -15,6 +15,7 @@
 #include "obscurance/ambient.h"
 #include "obscurance/adaptive_estimator.h"
 #include "obscurance/estimator.h"
+#include "render/ambient_field.h"
 #include "render/settings.h"
 
 namespace obscura {
@@ -26,6 +27,9 @@ struct BakeValues {
   std::vector<float> ao;         // ambient occlusion (empty unless asked for)
   std::vector<uint32_t> rays;    // rays cast (patches: by area; atlas: plus the validity probe)
   std::vector<uint8_t> valid;    // 0: the element's rays mostly start inside geometry (atlas texels)
+  // --ambient local: the local IA at each element (render/ambient_field.h), beside W so a game
+  // can light with R x IA x W; empty otherwise (IA is then one value, in the summary).
+  std::vector<Rgb> ambient;
 
   void resize(size_t n, bool with_ao);
   size_t size() const { return obscurance.size(); }
@@ -41,6 +45,10 @@ class Baker {
   size_t element_count() const { return elements_.elements.size(); }
   float dmax() const { return dmax_; }
   const AmbientTerm& ambient() const { return ambient_; }
+  // The measured ambient field (--ambient lightshot/local), else null.
+  const AmbientField* ambient_field() const { return field_.get(); }
+  // With --ambient local, fills values.ambient with the local IA at every element (no rays).
+  void fill_ambient(BakeValues& values) const;
   bool has_ao() const { return bake_.ao; }
 
   // Bakes elements [first, last) into `values` (already resized). Disjoint ranges may run on
@@ -66,6 +74,7 @@ class Baker {
   const BakeElements& elements_;
   BakeSettings bake_;
   float dmax_;
+  std::shared_ptr<const AmbientField> field_;
   AmbientTerm ambient_;
   bool ao_from_w_;  // step rho without colour: W already is the ambient occlusion
   std::unique_ptr<Sampler> sampler_;

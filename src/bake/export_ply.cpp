@@ -20,6 +20,9 @@ void write_bake_ply(const std::string& path, const std::vector<BakedMesh>& meshe
   // An ao property only when AO was baked: a column of zeros would read as "fully occluded".
   bool ao = false;
   for (const BakedMesh& m : meshes) ao = ao || !m.ao.empty();
+  // The local IA (--ambient local) as ia_r/g/b: the vertex's indirect light is R x IA x W.
+  bool ambient = false;
+  for (const BakedMesh& m : meshes) ambient = ambient || !m.ambient.empty();
   for (const BakedMesh& m : meshes) {
     if (m.obscurance.size() != m.positions.size())
       throw InputError(path, "", "PLY holds per-vertex values: bake --target vertex or patch (atlases go to .glb)");
@@ -36,6 +39,8 @@ void write_bake_ply(const std::string& path, const std::vector<BakedMesh>& meshe
   for (const char* p : {"obscurance_r", "obscurance_g", "obscurance_b"})
     out += std::string("property float ") + p + "\n";
   if (ao) out += "property float ao\n";
+  if (ambient)
+    for (const char* p : {"ia_r", "ia_g", "ia_b"}) out += std::string("property float ") + p + "\n";
   out += "element face " + std::to_string(faces) + "\nproperty list uchar uint vertex_indices\nend_header\n";
   for (const BakedMesh& m : meshes) {
     for (size_t v = 0; v < m.positions.size(); ++v) {
@@ -45,6 +50,10 @@ void write_bake_ply(const std::string& path, const std::vector<BakedMesh>& meshe
       for (int c = 0; c < 3; ++c) put(out, to_srgb8(w[c]));
       for (float f : {w.r, w.g, w.b}) put(out, f);
       if (ao) put(out, m.ao.empty() ? 0.0f : m.ao[v]);
+      if (ambient) {
+        const Rgb ia = m.ambient.empty() ? Rgb(0.0f) : m.ambient[v];
+        for (float f : {ia.r, ia.g, ia.b}) put(out, f);
+      }
     }
   }
   uint32_t base = 0;

@@ -49,7 +49,8 @@ GlbLightmap glb_lightmap(const Image& lightmap, const BakeNormalisation& normali
 Image lightmap_image(const BakeElements& elements, const BakeValues& values, int padding) {
   const int width = elements.atlas.width, height = elements.atlas.height;
   const size_t n = size_t(width) * size_t(height);
-  std::vector<float> r(n, 0), g(n, 0), b(n, 0), a(n, 0);
+  std::vector<float> r(n, 0), g(n, 0), b(n, 0), a(n, 0), ir(n, 0), ig(n, 0), ib(n, 0);
+  const bool ambient = !values.ambient.empty();
   std::vector<TexelState> state(n, TexelState::Empty);
   std::vector<uint8_t> baked(n, 0);
   for (size_t i = 0; i < elements.texels.size(); ++i) {
@@ -57,16 +58,19 @@ Image lightmap_image(const BakeElements& elements, const BakeValues& values, int
     const size_t k = size_t(t.y) * size_t(width) + t.x;
     r[k] = values.obscurance[i].r, g[k] = values.obscurance[i].g, b[k] = values.obscurance[i].b;
     if (!values.ao.empty()) a[k] = values.ao[i];
+    if (ambient) ir[k] = values.ambient[i].r, ig[k] = values.ambient[i].g, ib[k] = values.ambient[i].b;
     state[k] = values.valid[i] ? TexelState::Valid : TexelState::Invalid;
     baked[k] = values.valid[i];
   }
   std::vector<std::vector<float>*> channels = {&r, &g, &b};
   if (!values.ao.empty()) channels.push_back(&a);
+  if (ambient) channels.insert(channels.end(), {&ir, &ig, &ib});
   fill_and_dilate(channels, state, width, height, padding);
 
   Image image(width, height);
   image.add_layer("obscurance");
   if (!values.ao.empty()) image.add_layer("ao");
+  if (ambient) image.add_layer("ambient");  // --ambient local: the local IA per texel
   image.add_layer("valid");
   ImageLayer& obscurance = *image.find("obscurance");
   ImageLayer* ao = image.find("ao");
@@ -74,6 +78,8 @@ Image lightmap_image(const BakeElements& elements, const BakeValues& values, int
     obscurance.pixels[k] = {r[k], g[k], b[k]};
     if (ao) ao->pixels[k] = Rgb(a[k]);
   }
+  if (ImageLayer* ia = image.find("ambient"))
+    for (size_t k = 0; k < n; ++k) ia->pixels[k] = {ir[k], ig[k], ib[k]};
   ImageLayer& valid = *image.find("valid");
   for (size_t k = 0; k < n; ++k)
     valid.pixels[k] = Rgb(baked[k] ? 1.0f : state[k] == TexelState::Valid ? 0.5f : 0.0f);

@@ -124,6 +124,13 @@ void print_summary(const BakeResult& r, const BakeSettings& bake, double build_s
                r.stats.seconds, build_seconds, format_count(r.stats.rays).c_str(), mrays, r.dmax,
                ambient.average_reflectivity.r, ambient.average_reflectivity.g, ambient.average_reflectivity.b,
                ambient.ambient_intensity.r, ambient.ambient_intensity.g, ambient.ambient_intensity.b);
+  if (r.ambient.source == AmbientSource::kLocal && !r.values.ambient.empty()) {
+    Rgb lo(INFINITY), hi(0.0f);
+    for (const Rgb& ia : r.values.ambient)
+      for (int c = 0; c < 3; ++c) lo[c] = std::min(lo[c], ia[c]), hi[c] = std::max(hi[c], ia[c]);
+    std::fprintf(stderr, "obscura: local IA per element (ia_r/g/b beside W) from (%.3f, %.3f, %.3f) to (%.3f, %.3f, %.3f)\n",
+                 lo.r, lo.g, lo.b, hi.r, hi.g, hi.b);
+  }
   if (r.stats.resumed_elements)
     std::fprintf(stderr, "obscura: %s elements came from the checkpoint\n", format_count(r.stats.resumed_elements).c_str());
   if (r.lightmap) {

@@ -59,7 +59,9 @@ std::shared_ptr<AmbientField> measure_field(const RayScene& scene, const Obscura
 
 // Paths for the asked error, from a pilot shot of the first kPilotPaths paths (arrivals only):
 // its errors scale as 1 / sqrt(paths). "local" also asks the cells' light for
-// kLocalErrorFactor x lightshot_error (interpolation then averages about eight cells).
+// kLocalErrorFactor x lightshot_error: interpolation averages about eight cells, and on the
+// Cornell box 4x the paths (a 4 % cell error) moved the indirect light's mean relative error
+// against path tracing only from 0.063 to 0.046, at 4x the cost.
 uint32_t paths_for_error(const RayScene& scene, const ObscuranceSettings& settings, uint64_t seed) {
   AmbientField pilot(scene.bounds(), field_settings(settings));
   shoot_from_lights(scene, kPilotPaths, hash_combine(seed, 0x4c53), 0,
@@ -78,7 +80,8 @@ AmbientTerm resolve_ambient(const RayScene& scene, const ObscuranceSettings& set
   AmbientTerm a = resolve_ambient(scene.scene(), settings);
   shot->reset();
   if (field) field->reset();
-  const bool measured = settings.ambient == "lightshot" || settings.ambient == "local";
+  // An IA override wins over any measurement: shoot only for the VPLs then.
+  const bool measured = (settings.ambient == "lightshot" || settings.ambient == "local") && !settings.ambient_intensity;
   if (!measured && !settings.expand_direct) return a;
   LightShotAmbient tallies;
   std::shared_ptr<AmbientField> measured_field;

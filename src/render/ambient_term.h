@@ -48,6 +48,6 @@ Rgb ambient_beside_vpls(const AmbientTerm& ambient);
 // light over kLocalErrorFactor x that too, with "local"), between kPilotPaths and kMaxAutoPaths.
 // --expand-direct alone shoots kPilotPaths.
 inline constexpr uint32_t kPilotPaths = 16384, kMaxAutoPaths = 1u << 22;
-inline constexpr double kLocalErrorFactor = 4;
+inline constexpr double kLocalErrorFactor = 8;
 
 }  // namespace obscura

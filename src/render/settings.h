@@ -32,8 +32,10 @@ struct ObscuranceSettings {
   float translucent_occluder = 0.5f;        // R(Q) of a translucent occluder, as a fraction of Rave
   // The ambient term (4.6, 8.3.2): "analytic" (eq. 3.3/3.4/4.2 from areas), "lightshot" (one IA
   // measured from paths shot from the lights, render/ambient_field.h) or "local" (IA per region
-  // and orientation from the same paths); explicit Rave / IA overrides win over all three.
-  std::string ambient = "analytic";
+  // and orientation from the same paths); explicit Rave / IA overrides win over all three. The
+  // default is "local": against converged path tracing it is the only one close to the truth
+  // (bench/RESULTS.md, issue 11); scenes without lights fall back to the analytic or open term.
+  std::string ambient = "local";
   uint32_t ambient_cells = 16;  // "local": grid cells along the scene's largest extent
   // Light paths shot; unset: as many as bring the estimate's relative standard error (of the
   // light-shot IA, and of the local cells' light with "local") to lightshot_error.

@@ -232,6 +232,41 @@ TEST(AmbientField, PathCountFromTheTargetError) {
   EXPECT_NEAR(double(paths[1]) / paths[0], 4.0, 0.01);
 }
 
+// A light animation (4.6's time-dependent ambient term): the lamp moves 5 mm per frame. With the
+// same seed every frame the paths are the same random walks from a moved light, so IA changes
+// smoothly; with a seed per frame each frame's IA has its own noise and flickers. The correlated
+// frame-to-frame change is far below the independent one, which is about sqrt(2) x the standard
+// error.
+TEST(AmbientField, MovingLightWithTheSameSeedsDoesNotFlicker) {
+  const int frames = 8;
+  std::vector<double> same, own, errors;
+  for (int f = 0; f < frames; ++f) {
+    Scene s = *make_builtin_scene("cornell-box");
+    for (SceneObject& o : s.objects)
+      if (o.name == "light")
+        for (Vec3& p : o.mesh.positions) p.x += 0.005f * f;
+    EmbreeDevice device;
+    const RayScene rs(device, s);
+    const Measured a = measure(rs, shot_settings("local", 50000, true), 11);
+    const Measured b = measure(rs, shot_settings("local", 50000, true), 1000 + f);
+    // An open stretch of floor, and the ceiling above it.
+    same.push_back(a.field->at({0.1f, 0.0f, 0.45f}, {0, 1, 0}).r + a.field->at({0.1f, 0.548f, 0.45f}, {0, -1, 0}).r);
+    own.push_back(b.field->at({0.1f, 0.0f, 0.45f}, {0, 1, 0}).r + b.field->at({0.1f, 0.548f, 0.45f}, {0, -1, 0}).r);
+    errors.push_back(a.field->global_error().r / a.term.ambient_intensity.r);
+  }
+  double same2 = 0, own2 = 0;
+  for (int f = 1; f < frames; ++f) {
+    same2 += std::pow(same[f] / same[f - 1] - 1, 2) / (frames - 1);
+    own2 += std::pow(own[f] / own[f - 1] - 1, 2) / (frames - 1);
+  }
+  // RMS relative change per frame, recorded as test properties (--gtest_output=json shows them).
+  ::testing::Test::RecordProperty("rms_change_same_seeds", std::to_string(std::sqrt(same2)));
+  ::testing::Test::RecordProperty("rms_change_own_seeds", std::to_string(std::sqrt(own2)));
+  EXPECT_LT(std::sqrt(same2), 0.25 * std::sqrt(own2)) << "same seeds " << std::sqrt(same2) << ", own seeds "
+                                                      << std::sqrt(own2);
+  EXPECT_GT(std::sqrt(own2), errors[0]) << "independent frames differ by about sqrt(2) x their error";
+}
+
 TEST(AmbientField, OrientationWeightsOfAUnitNormalSumToOne) {
   for (const Vec3 n : {Vec3(0, 1, 0), normalize(Vec3(1, -2, 3)), normalize(Vec3(-1, -1, -1))}) {
     const std::array<float, 6> w = orientation_weights(n);
