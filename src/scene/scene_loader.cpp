@@ -52,11 +52,16 @@ Scene load_scene(const std::string& path_or_builtin) {
   // of it escapes and the formula overestimates IA several times (a white image). Without
   // emitters of its own, a bare model gets a fixed sky-like light instead: 0.5 arriving at every
   // open point, which render/ambient_term.h turns into the IA of each colour-bleeding mode (an
-  // IA of 0.5 in both made colour-bled models 1 / Rave times darker). Not an IA override, so
-  // --ambient lightshot still replaces it with the directional light's own bounce light.
+  // IA of 0.5 in both made colour-bled models 1 / Rave times darker), and the ambient mode that
+  // uses it rather than measuring the added directional light's bounces (which around a lone
+  // model are almost none). Not an IA override, so --ambient lightshot or local still replaces
+  // it with the directional light's own bounce light.
   bool emits = false;
   for (const SceneObject& o : scene.objects) emits = emits || scene.materials[o.material].is_emissive();
-  if (!emits) scene.settings["obscurance"]["open_ambient"] = kMeshFileOpenAmbient;
+  if (!emits) {
+    scene.settings["obscurance"]["open_ambient"] = kMeshFileOpenAmbient;
+    scene.settings["obscurance"]["ambient"] = "analytic";
+  }
   return scene;
 }
 

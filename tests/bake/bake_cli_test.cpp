@@ -86,14 +86,19 @@ TEST_F(BakeCli, VertexBakeWritesEveryFormat) {
   EXPECT_NE(r.output.find("Mrays/s"), std::string::npos) << r.output;
   std::string header;
   const auto rows = read_csv(path("v.csv"), &header);
-  EXPECT_EQ(header, "x,y,z,nx,ny,nz,r,g,b,ao");
+  // The default local ambient term writes each vertex's IA beside W.
+  EXPECT_EQ(header, "x,y,z,nx,ny,nz,r,g,b,ao,ia_r,ia_g,ia_b");
   const nlohmann::json summary = nlohmann::json::parse(std::ifstream(path("v.json")));
   ASSERT_EQ(rows.size(), summary["elements"].get<size_t>());
+  EXPECT_EQ(summary["IA_source"], "local");
+  double ia_min = 1e30, ia_max = 0;
   for (const auto& row : rows) {
-    ASSERT_EQ(row.size(), 10u);
+    ASSERT_EQ(row.size(), 13u);
     for (double v : row) ASSERT_TRUE(std::isfinite(v));
-    for (int c = 6; c < 10; ++c) ASSERT_GE(row[c], 0.0);
+    for (int c = 6; c < 13; ++c) ASSERT_GE(row[c], 0.0);
+    ia_min = std::min(ia_min, row[10]), ia_max = std::max(ia_max, row[10]);
   }
+  EXPECT_GT(ia_max, 1.5 * ia_min) << "a local IA varies over the box";
   for (const char* key : {"elements", "rays", "seconds", "Rave", "IA", "settings", "dmax"})
     EXPECT_TRUE(summary.contains(key)) << key;
   EXPECT_GT(summary["rays"].get<double>(), 0);
@@ -422,11 +427,12 @@ TEST_F(BakeCli, PlyHasAoOnlyWithAo) {
     const std::string bytes = file_bytes(path("m.ply"));
     const std::string header = bytes.substr(0, bytes.find("end_header"));
     EXPECT_EQ(header.find("property float ao") != std::string::npos, ao) << header;
-    // Every vertex record has the size the header declares: 6 + 3 + (ao) floats and 3 bytes.
+    EXPECT_NE(header.find("property float ia_r"), std::string::npos) << "the default local IA";
+    // Every vertex record has the size the header declares: 6 + 3 + (ao) + 3 (IA) floats and 3 bytes.
     const size_t vertices = std::stoul(header.substr(header.find("element vertex ") + 15));
     const size_t faces = std::stoul(header.substr(header.find("element face ") + 13));
     const size_t body = bytes.size() - (bytes.find("end_header\n") + 11);
-    EXPECT_EQ(body, vertices * (4 * (ao ? 10 : 9) + 3) + faces * 13);
+    EXPECT_EQ(body, vertices * (4 * (ao ? 13 : 12) + 3) + faces * 13);
   }
 }
 

@@ -246,7 +246,7 @@ TEST(Bake, ResumeAfterInterruptionEqualsUninterrupted) {
 TEST(Bake, SmallSlowBakeCheckpointsByTime) {
   const Scene scene = *make_builtin_scene("cornell-box");
   BakeSettings settings;
-  settings.rays = 16384;
+  settings.rays = 65536;  // 16384 ran in 0.1 s on a quiet core, under the four intervals asked below
   ObscuranceSettings obscurance;
   RenderSettings render;
   render.threads = 1;

@@ -48,7 +48,7 @@ TEST(NonDiffuseRender, SameImageOnOneAndTwoThreads) {
     const RenderResult two = render_image(rs, *scene.camera, r, obs, nullptr);
     for (size_t l = 0; l < one.image.layers.size(); ++l)
       EXPECT_TRUE(one.image.layers[l].pixels == two.image.layers[l].pixels) << c.scene << " " << one.image.layers[l].name;
-    EXPECT_EQ(one.lightshot.has_value(), c.lightshot) << c.scene;
+    EXPECT_TRUE(one.lightshot.has_value()) << c.scene << ": the default local term shoots from the lights too";
     if (c.lightshot) {
       // First hits of the first 32 paths; paths that leave through the open front make none.
       EXPECT_LE(one.lightshot->vpls.size(), 32u);

@@ -96,6 +96,7 @@ TEST(Furnace, ObscurancesMatchTheClosedFormWhenNothingIsWithinDmax) {
   r.width = r.height = 32;
   ObscuranceSettings obs;
   obs.dmax = 1e-4f;
+  obs.ambient = "analytic";  // exact here; the measured terms are checked in ambient_field_test
   const RenderResult result = render_image(rs, *scene.camera, r, obs, nullptr);
   for (int c = 0; c < 3; ++c) {
     const double expected = m.emission[c] / (1.0 - m.color[c]);
@@ -143,9 +144,11 @@ TEST(Render, FinalIsDirectPlusIndirectPlusSpecularAndIndirectIsRTimesIATimesW) {
   const RayScene rs(device, scene);
   RenderSettings r = small("obscurance", 0);
   r.spp = 1;  // per-sample AOVs: the product relation holds exactly only without averaging
-  const RenderResult result = render_image(rs, *scene.camera, r, {}, nullptr);
+  ObscuranceSettings obs;
+  obs.ambient = "analytic";  // one IA for every pixel
+  const RenderResult result = render_image(rs, *scene.camera, r, obs, nullptr);
   const Image& im = result.image;
-  const AmbientTerm ambient = resolve_ambient(scene, {});
+  const AmbientTerm ambient = resolve_ambient(scene, obs);
   ASSERT_EQ(im.layers.size(), 6u);
   for (size_t i = 0; i < im.pixel_count(); ++i) {
     const Rgb f = im.layers[0].pixels[i], w = im.layers[1].pixels[i], kd = im.layers[2].pixels[i],
