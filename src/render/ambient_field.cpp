@@ -250,9 +250,16 @@ void AmbientField::finish(uint32_t paths) {
   for (int c = 0; c < 3; ++c) sum_[c] += path_sum_[c], sum2_[c] += path_sum_[c] * path_sum_[c], path_sum_[c] = 0;
   local_error_ = light_error().local;
   const double k = std::max(paths, 1u);
-  for (std::array<Bin, 6>& cell : bins_)
-    for (Bin& b : cell)
-      for (double& p : b.power) p /= k;
+  table_.assign(bins_.size() * 36, 0.0f);
+  for (size_t i = 0; i < bins_.size(); ++i)
+    for (int b = 0; b < 6; ++b) {
+      Bin& bin = bins_[i][b];
+      for (int c = 0; c < 3; ++c) {
+        bin.power[c] /= k;
+        table_[i * 36 + b * 6 + c] = float(bin.power[c]);
+        table_[i * 36 + b * 6 + 3 + c] = float(bin.area_w[c]);
+      }
+    }
 
   // Reached: the bin's region receives indirect light per unit area of at least kReachedFraction
   // of the scene's mean, judged on cells twice as large. A bare "some arrival fell in" is
@@ -341,6 +348,8 @@ void AmbientField::finish(uint32_t paths) {
   }
   samples_list_.clear();
   samples_list_.shrink_to_fit();
+  bins_.clear();  // at() reads table_ from now on
+  bins_.shrink_to_fit();
 }
 
 AmbientField::LightError AmbientField::light_error() const {
@@ -386,22 +395,23 @@ Rgb AmbientField::ratio_at(Vec3 p, Vec3 n, bool* found) const {
   const float fx = std::floor(gx), fy = std::floor(gy), fz = std::floor(gz);
   const float tx = gx - fx, ty = gy - fy, tz = gz - fz;
   auto clamp_axis = [](float i, uint32_t n) { return uint32_t(std::clamp(i, 0.0f, float(n - 1))); };
-  double num[3] = {0, 0, 0}, den[3] = {0, 0, 0};
+  float num[3] = {0, 0, 0}, den[3] = {0, 0, 0};
   for (int corner = 0; corner < 8; ++corner) {
     const int dx = corner & 1, dy = (corner >> 1) & 1, dz = corner >> 2;
     const float t = (dx ? tx : 1 - tx) * (dy ? ty : 1 - ty) * (dz ? tz : 1 - tz);
     if (t <= 0) continue;
     const size_t index = (size_t(clamp_axis(fz + dz, nz_)) * ny_ + clamp_axis(fy + dy, ny_)) * nx_ + clamp_axis(fx + dx, nx_);
-    const std::array<Bin, 6>& cell = bins_[index];
+    const float* cell = &table_[index * 36];
     for (int b = 0; b < 6; ++b) {
       if (o[b] <= 0) continue;
-      const double weight = double(t) * o[b];
-      for (int c = 0; c < 3; ++c) num[c] += weight * cell[b].power[c], den[c] += weight * cell[b].area_w[c];
+      const float weight = t * o[b];
+      const float* bin = cell + b * 6;
+      for (int c = 0; c < 3; ++c) num[c] += weight * bin[c], den[c] += weight * bin[3 + c];
     }
   }
   *found = den[0] > 0 || den[1] > 0 || den[2] > 0;
   Rgb out;
-  for (int c = 0; c < 3; ++c) out[c] = den[c] > 0 ? float(num[c] / den[c]) : global_[c];
+  for (int c = 0; c < 3; ++c) out[c] = den[c] > 0 ? num[c] / den[c] : global_[c];
   return out;
 }
 

@@ -119,6 +119,9 @@ class AmbientField {
   float cell_ = 1;
   uint32_t nx_ = 1, ny_ = 1, nz_ = 1;
   std::vector<std::array<Bin, 6>> bins_;
+  // What at() reads, built by finish(): per cell and bin the light (r, g, b) then the denominator
+  // (r, g, b), as floats side by side (a lookup touches 8 cells: 1 KB instead of 8 KB of bins).
+  std::vector<float> table_;
   // Per path sums of the counted arrivals, for the standard error of the numerator.
   uint32_t current_path_ = UINT32_MAX, paths_seen_ = 0;
   double path_sum_[3] = {0, 0, 0}, sum_[3] = {0, 0, 0}, sum2_[3] = {0, 0, 0};

@@ -85,7 +85,7 @@ NonDiffuseSettings nondiffuse_settings(const ObscuranceSettings& s);
 // Limits beyond which a setting is refused rather than attempted.
 inline constexpr uint32_t kMaxObscuranceRays = 1u << 20;  // rays per hit (and per adaptive batch)
 inline constexpr uint32_t kMaxThreads = 1024;             // Embree's thread pool crashes at 10^5
-inline constexpr uint32_t kMaxAmbientCells = 64;  // 64^3 cells x 6 orientations x 56 bytes: 88 MB
+inline constexpr uint32_t kMaxAmbientCells = 48;  // 48^3 cells x 6 bins x 136 bytes while measuring: 90 MB
 inline constexpr uint32_t kMaxImageSide = 32768;
 inline constexpr uint64_t kMaxImagePixels = uint64_t{1} << 28;  // 16384^2: six float AOVs take 19 GB
 
