@@ -45,8 +45,11 @@ int run_probe(const ProbeOptions& o) {
   const Vec3 n(float(nx / len), float(ny / len), float(nz / len));
   EmbreeDevice device;
   const RayScene scene(device, loaded.scene);
-  std::optional<LightShotAmbient> shot;  // --ambient lightshot (4.6); VPLs are not used by the probe
-  const AmbientTerm ambient = resolve_ambient(scene, loaded.obscurance, loaded.render.seed, &shot);
+  std::optional<LightShotAmbient> shot;  // --ambient lightshot/local (4.6, 8.3.2); VPLs are not used by the probe
+  std::shared_ptr<const AmbientField> field;
+  const AmbientTerm ambient = resolve_ambient(scene, loaded.obscurance, loaded.render.seed, &shot, &field);
+  // The IA a render multiplies by at this point: the local term's value here, or the one IA.
+  const Rgb ia = ambient.source == AmbientSource::kLocal && field ? field->at(p, n) : ambient.ambient_intensity;
   const float dmax = loaded.obscurance.dmax ? *loaded.obscurance.dmax : default_dmax(scene.bounds());
   const auto falloff = make_falloff(loaded.obscurance.rho);
   const auto sampler = make_sampler(loaded.render.sampler, o.rays, loaded.render.seed);
@@ -58,7 +61,9 @@ int run_probe(const ProbeOptions& o) {
                               {"rays", e.rays},
                               {"traced", e.traced},
                               {"Rave", to_json_array(ambient.average_reflectivity)},
-                              {"IA", to_json_array(ambient.ambient_intensity)},
+                              {"IA", to_json_array(ia)},
+                              {"IA_source", ambient_source_name(ambient.source)},
+                              {"IA_scene", to_json_array(ambient.ambient_intensity)},
                               {"dmax", dmax},
                               {"rho", loaded.obscurance.rho},
                               {"color_bleeding", loaded.obscurance.color_bleeding},

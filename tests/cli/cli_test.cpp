@@ -126,6 +126,21 @@ TEST_F(Cli, InfoReportsTheAmbientTerm) {
   EXPECT_GT(j["Rave"][0].get<double>(), 0.5);
 }
 
+// probe reports the IA a render uses at its point: with the default local term the floor by the
+// back wall and the ceiling near the opening get different values, both differing from the
+// scene's one light-shot IA.
+TEST_F(Cli, ProbeReportsTheLocalIaAtItsPoint) {
+  const Result floor = run("probe builtin:cornell-box --point 0.1,0,0.45 --normal 0,1,0 --rays 16");
+  const Result ceiling = run("probe builtin:cornell-box --point 0.28,0.548,0.03 --normal 0,-1,0 --rays 16");
+  ASSERT_EQ(floor.exit_code, 0) << floor.output;
+  ASSERT_EQ(ceiling.exit_code, 0) << ceiling.output;
+  const auto a = nlohmann::json::parse(floor.output), b = nlohmann::json::parse(ceiling.output);
+  EXPECT_EQ(a["IA_source"], "local");
+  EXPECT_EQ(a["IA_scene"], b["IA_scene"]);
+  EXPECT_GT(a["IA"][1].get<double>(), 1.5 * b["IA"][1].get<double>());
+  EXPECT_NE(a["IA"], a["IA_scene"]);
+}
+
 // The issue-4 options: the policy and light shooting reach the stats JSON, info reports the
 // light-shot term beside the analytic one, and bad values are usage errors.
 TEST_F(Cli, NonDiffuseAndLightShotOptions) {
