@@ -53,30 +53,36 @@ int run_info(const InfoOptions& o) {
   }
   EmbreeDevice device;
   const RayScene ray_scene(device, scene);
-  // The ambient term render and bake use with the scene's settings, in each colour-bleeding mode.
-  const auto ambient_used = [&](bool color_bleeding) {
-    ObscuranceSettings settings = loaded.obscurance;
-    settings.color_bleeding = color_bleeding;
-    std::optional<LightShotAmbient> unused;
-    return resolve_ambient(ray_scene, settings, loaded.render.seed, &unused);
-  };
-  const AmbientTerm with_cb = ambient_used(true), without_cb = ambient_used(false);
-  // The light-shot and local terms (4.6, 8.3.2) beside them, with the scene's estimator settings
-  // and this command's shooting options, in both colour-bleeding modes.
+  // The light-shot and local terms (4.6, 8.3.2), with the scene's estimator settings and this
+  // command's shooting options, in both colour-bleeding modes.
   struct Measured {
+    AmbientTerm term;
+    ObscuranceSettings settings;
     std::optional<LightShotAmbient> shot;
     std::shared_ptr<const AmbientField> field;
   } measured[2];
   for (int cb = 0; cb < 2; ++cb) {
-    ObscuranceSettings settings = loaded.obscurance;
+    ObscuranceSettings& settings = measured[cb].settings;
+    settings = loaded.obscurance;
     settings.color_bleeding = cb == 1;
     settings.ambient = "local";
     settings.ambient_intensity.reset();
     settings.lightshot_paths = o.lightshot_paths ? o.lightshot_paths : loaded.obscurance.lightshot_paths;
     if (o.lightshot_error) settings.lightshot_error = *o.lightshot_error;
     if (o.ambient_cells) settings.ambient_cells = *o.ambient_cells;
-    resolve_ambient(ray_scene, settings, loaded.render.seed, &measured[cb].shot, &measured[cb].field);
+    measured[cb].term = resolve_ambient(ray_scene, settings, loaded.render.seed, &measured[cb].shot, &measured[cb].field);
   }
+  // The ambient term render and bake use with the scene's settings, in each colour-bleeding mode:
+  // the measurement above when those settings are the same (the default), so it is not shot twice.
+  const auto ambient_used = [&](bool color_bleeding) {
+    ObscuranceSettings settings = loaded.obscurance;
+    settings.color_bleeding = color_bleeding;
+    const Measured& m = measured[color_bleeding ? 1 : 0];
+    if (to_json(settings) == to_json(m.settings)) return m.term;
+    std::optional<LightShotAmbient> unused;
+    return resolve_ambient(ray_scene, settings, loaded.render.seed, &unused);
+  };
+  const AmbientTerm with_cb = ambient_used(true), without_cb = ambient_used(false);
   const LightShotAmbient& shot = *measured[1].shot;
   const AmbientField& field_cb = *measured[1].field, &field_no_cb = *measured[0].field;
   nlohmann::json lightshot = to_json(shot);

@@ -42,7 +42,10 @@ RenderResult render_image(const RayScene& scene, const Camera& camera, const Ren
   const auto start = std::chrono::steady_clock::now();
   const LightSet lights(scene);
   RenderResult result;
-  AmbientTerm ambient = resolve_ambient(scene, obscurance, render.seed, &result.lightshot, &result.ambient_field);
+  // Only the obscurance integrator multiplies by IA: the path tracer and AO skip the light shooting.
+  AmbientTerm ambient = render.integrator == "obscurance"
+                            ? resolve_ambient(scene, obscurance, render.seed, &result.lightshot, &result.ambient_field)
+                            : resolve_ambient(scene.scene(), obscurance);
   result.ambient_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const bool vpls = obscurance.expand_direct && result.lightshot && !result.lightshot->vpls.empty();
   if (vpls) ambient.ambient_intensity = ambient_beside_vpls(ambient);
