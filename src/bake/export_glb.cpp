@@ -224,6 +224,13 @@ void write_bake_glb(const std::string& path, const Scene& scene, const std::vect
       }
       attributes["COLOR_0"] = glb.add_accessor(buffer, 3, "VEC3", false);
     }
+    if (!m.ambient.empty()) {
+      // The local IA (--ambient local) per vertex, raw: glTF has no slot for it, so it is an
+      // application-specific attribute (an underscore name), for shaders that light with it.
+      buffer.clear();
+      for (Rgb ia : m.ambient) buffer.insert(buffer.end(), {ia.r, ia.g, ia.b});
+      attributes["_IA"] = glb.add_accessor(buffer, 3, "VEC3", false);
+    }
     const int material =
         scene.materials.empty() ? 0 : material_slot[m.material < scene.materials.size() ? m.material : 0];
     const bool textured = !scene.materials.empty() && base_texture_of[size_t(material)] >= 0;
@@ -259,6 +266,8 @@ void write_bake_glb(const std::string& path, const Scene& scene, const std::vect
     document["textures"] = textures;
     document["samplers"] = samplers;
   }
+  bool local_ambient = false;
+  for (const BakedMesh& m : meshes) local_ambient = local_ambient || !m.ambient.empty();
   const std::string open = normalisation.color_bleeding ? "Rave " + rgb_text(normalisation.average_reflectivity) : "1";
   document["extras"] = {
       {"obscura",
@@ -275,7 +284,9 @@ void write_bake_glb(const std::string& path, const Scene& scene, const std::vect
           normalisation.average_reflectivity.b}},
         {"IA",
          {normalisation.ambient_intensity.r, normalisation.ambient_intensity.g, normalisation.ambient_intensity.b}},
-        {"indirect_light", "base colour x IA x W = base colour x IA x W_open x COLOR_0"}}}};
+        {"indirect_light", local_ambient ? "base colour x _IA x W = base colour x _IA x W_open x COLOR_0 (_IA: the "
+                                           "local ambient term per vertex; IA above is the scene's)"
+                                         : "base colour x IA x W = base colour x IA x W_open x COLOR_0"}}}};
   std::string bytes;
   try {
     bytes = glb.finish(document);

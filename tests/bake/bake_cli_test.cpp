@@ -313,6 +313,36 @@ TEST_F(BakeCli, GlbColoursAreWOverRave) {
   EXPECT_GT(open, 0u) << "the box's open front edge must reach 1";
 }
 
+// With the default local ambient term every vertex carries the IA its indirect light uses, as the
+// application-specific attribute _IA (glTF 2.0 3.7.2.1: names starting with an underscore), equal
+// to the CSV's ia_r/g/b; the analytic term has one IA, in the extras, and no _IA.
+TEST_F(BakeCli, GlbCarriesTheLocalIa) {
+  for (const char* ambient : {"local", "analytic"}) {
+    const auto r = run_obscura(std::string("bake builtin:cornell-box --rays 8 --ambient ") + ambient + " -o " +
+                               path("l.glb") + " -o " + path("l.csv"));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    expect_valid_gltf(path("l.glb"));
+    const Glb glb(path("l.glb"));
+    std::vector<float> ia;
+    for (const auto& mesh : glb.json["meshes"]) {
+      const nlohmann::json& attributes = mesh["primitives"][0]["attributes"];
+      ASSERT_EQ(attributes.contains("_IA"), std::string(ambient) == "local") << ambient;
+      if (!attributes.contains("_IA")) continue;
+      const std::vector<float> v = glb.floats(attributes["_IA"].get<int>());
+      ia.insert(ia.end(), v.begin(), v.end());
+    }
+    if (std::string(ambient) != "local") continue;
+    EXPECT_NE(glb.json["extras"]["obscura"]["indirect_light"].get<std::string>().find("_IA"), std::string::npos);
+    std::string header;
+    const auto rows = read_csv(path("l.csv"), &header);
+    ASSERT_EQ(header, "x,y,z,nx,ny,nz,r,g,b,ia_r,ia_g,ia_b");
+    ASSERT_EQ(ia.size(), 3 * rows.size()) << "one IA per baked vertex, in the same order";
+    for (size_t i = 0; i < rows.size(); ++i)
+      for (int c = 0; c < 3; ++c)
+        ASSERT_NEAR(ia[3 * i + c], rows[i][9 + c], 1e-6 * rows[i][9 + c] + 1e-7) << "vertex " << i << " channel " << c;
+  }
+}
+
 // An open plane is unoccluded everywhere: COLOR_0 is 1 with and without colour bleeding.
 TEST_F(BakeCli, GlbColourOfAnOpenPointIsOne) {
   for (const char* bleeding : {"on", "off"}) {
