@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -54,20 +55,27 @@ void ProgressBar::stop() {
   std::fflush(stderr);
 }
 
+void ProgressBar::set_stage(uint64_t index, uint64_t count) {
+  stages_ = count > 0 ? count : 1;
+  stage_ = index;
+}
+
 void ProgressBar::run() {
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
   while (!stop_) {
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
     const double elapsed = std::chrono::duration<double>(clock::now() - start).count();
-    const uint64_t done = progress_.done, total = progress_.total;
-    const double fraction = total ? double(done) / total : 0.0;
+    const uint64_t done = progress_.done, total = progress_.total, stage = stage_, stages = stages_;
+    const double fraction = (stage + (total ? std::min(1.0, double(done) / total) : 0.0)) / stages;
     const int width = 30, filled = int(fraction * width);
     std::string bar(filled, '#');
     bar.resize(width, '.');
     const double mrays = elapsed > 0 ? progress_.rays / elapsed / 1e6 : 0.0;
     const std::string eta = fraction > 0 ? format_seconds(elapsed * (1 - fraction) / fraction) : "?";
-    std::fprintf(stderr, "\r\033[2K%s [%s] %3.0f%%  %.1f Mrays/s  elapsed %s  ETA %s%s", label_.c_str(), bar.c_str(),
+    const std::string label =
+        stages > 1 ? label_ + " " + std::to_string(std::min(stage + 1, stages)) + "/" + std::to_string(stages) : label_;
+    std::fprintf(stderr, "\r\033[2K%s [%s] %3.0f%%  %.1f Mrays/s  elapsed %s  ETA %s%s", label.c_str(), bar.c_str(),
                  100 * fraction, mrays, format_seconds(elapsed).c_str(), eta.c_str(),
                  progress_.cancel ? "  (stopping)" : "");
     std::fflush(stderr);

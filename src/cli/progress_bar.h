@@ -15,6 +15,10 @@ class ProgressBar {
   ProgressBar(const Progress& progress, std::string label, bool force = false);
   ~ProgressBar();  // stops the watcher and clears the line
   void stop();
+  // For jobs made of `count` equal stages (an animation's frames) that reuse one Progress per
+  // stage: the bar shows stage `index` + 1 of `count`, and its fraction, rate and ETA are over
+  // the whole job. The caller resets progress.done between stages; rays keep adding up.
+  void set_stage(uint64_t index, uint64_t count);
 
  private:
   void run();
@@ -22,6 +26,7 @@ class ProgressBar {
   std::string label_;
   bool enabled_;
   std::atomic<bool> stop_{false};
+  std::atomic<uint64_t> stage_{0}, stages_{1};
   std::thread thread_;
 };
 

@@ -6,12 +6,10 @@
 #include "accel/embree_device.h"
 #include "accel/ray_scene.h"
 #include "cli/commands.h"
-#include "cli/estimator_options.h"
 #include "cli/format.h"
-#include "cli/number_options.h"
 #include "cli/progress_bar.h"
+#include "cli/render_options.h"
 #include "cli/scene_setup.h"
-#include "cli/sparse_options.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/json_values.h"
@@ -26,67 +24,22 @@ namespace obscura::cli {
 
 namespace {
 
-struct RenderOptions {
+struct RenderCommandOptions {
   std::string scene;
-  std::optional<std::string> integrator;
-  std::optional<uint32_t> spp, obs_rays, threads, width, height, max_depth;
-  std::optional<float> ao_distance, target_error;
-  std::optional<uint32_t> max_rays;
-  bool adaptive = false;
   std::vector<std::string> outputs;
   std::string stats_json;
-  float exposure = 0;
-  std::string png_aov = "final";
-  bool progress = false;
-  EstimatorOptions estimator;
-  SparseOptions sparse;
+  RenderOptions render;
 };
 
 constexpr const char* kDefaultOutput = "render.png";
-// 2^64 already turns any radiance white; beyond 2^127 the scale itself is infinite.
-constexpr int kMaxExposure = 64;
 
-bool is_png(const std::string& path) { return lower_extension(path) == ".png"; }
-
-int run_render(const RenderOptions& o) {
+int run_render(const RenderCommandOptions& o) {
   LoadedScene loaded = load_for_command(o.scene);
-  RenderSettings& render = loaded.render;
-  ObscuranceSettings& obscurance = loaded.obscurance;
-  o.estimator.apply(obscurance, render);
-  if (o.integrator) render.integrator = *o.integrator;
-  if (o.spp) render.spp = *o.spp;
-  if (o.obs_rays) obscurance.rays = *o.obs_rays;
-  else if (render.integrator == "ao" && !(loaded.scene.settings.contains("obscurance") &&
-                                           loaded.scene.settings["obscurance"].contains("rays")))
-    obscurance.rays = 1;  // pbrt's default; a mesh file's own obscurance block holds only its ambient term
-  if (o.threads) render.threads = *o.threads;
-  if (o.width) render.width = *o.width;
-  if (o.height) render.height = *o.height;
-  if (o.max_depth) render.max_depth = *o.max_depth, render.max_path_length = *o.max_depth;
-  if (o.ao_distance) render.ao_distance = *o.ao_distance;
-  if (o.adaptive) obscurance.target_error = *o.target_error;  // CLI11 makes --adaptive need it
-  if (o.max_rays) obscurance.max_rays = *o.max_rays;
-  if (obscurance.target_error && render.integrator != "obscurance")
-    throw InputError("", "--adaptive", "adaptive sampling is for the obscurance integrator, not " + render.integrator);
-  o.sparse.apply(obscurance.sparse);
-  if (obscurance.sparse && render.integrator != "obscurance")
-    throw InputError("", "--sparse", "sparse sampling is for the obscurance integrator, not " + render.integrator);
-  validate(render);
-  validate(obscurance);
-  print_warnings(o.estimator.warnings());
-  if (!(std::abs(o.exposure) <= kMaxExposure))
-    throw InputError("", "--exposure", "must be between -" + std::to_string(kMaxExposure) + " and " +
-                                           std::to_string(kMaxExposure) + " stops");
+  o.render.apply(loaded);
+  const RenderSettings& render = loaded.render;
+  const ObscuranceSettings& obscurance = loaded.obscurance;
   const std::vector<std::string> outputs = o.outputs.empty() ? std::vector<std::string>{kDefaultOutput} : o.outputs;
-  for (const std::string& out : outputs)
-    if (!is_png(out) && lower_extension(out) != ".exr") throw InputError(out, "", "unknown image format (use .png or .exr)");
-  const std::vector<std::string> aovs = integrator_aov_names(render.integrator);
-  if (std::find(aovs.begin(), aovs.end(), o.png_aov) == aovs.end()) {
-    std::string names;
-    for (const std::string& a : aovs) names += (names.empty() ? "" : ", ") + a;
-    throw InputError("", "--png-aov", "the " + render.integrator + " integrator has no AOV '" + o.png_aov +
-                                          "' (it has " + names + ")");
-  }
+  for (const std::string& out : outputs) check_image_format(out);
 
   // Every file is checked before the render starts, so a long render never fails at the end.
   for (const std::string& out : outputs) check_writable(out);
@@ -98,12 +51,12 @@ int run_render(const RenderOptions& o) {
   cancel_on_interrupt(progress);
   RenderResult result;
   {
-    ProgressBar bar(progress, "render", o.progress);
+    ProgressBar bar(progress, "render", o.render.progress);
     result = render_image(scene, loaded.camera, render, obscurance, &progress);
   }
   for (const std::string& out : outputs) {
-    if (is_png(out)) write_png(out, result.image, o.png_aov, ToneMap{o.exposure});
-    else write_image(out, result.image, ToneMap{o.exposure});
+    if (is_png(out)) write_png(out, result.image, o.render.png_aov, ToneMap{o.render.exposure});
+    else write_image(out, result.image, ToneMap{o.render.exposure});
   }
   const AmbientTerm analytic = resolve_ambient(loaded.scene, obscurance);
   const float dmax = obscurance.dmax ? *obscurance.dmax : default_dmax(scene.bounds());
@@ -202,38 +155,13 @@ int run_render(const RenderOptions& o) {
 }  // namespace
 
 Command add_render_command(CLI::App& app) {
-  auto o = std::make_shared<RenderOptions>();
+  auto o = std::make_shared<RenderCommandOptions>();
   CLI::App* c = app.add_subcommand("render", "Render a scene (obscurances, path tracing or ambient occlusion)");
   c->add_option("scene", o->scene, "Scene: builtin:NAME, a .json scene, or a mesh file (.obj .ply .gltf .glb)")
       ->required();
-  c->add_option("--integrator", o->integrator, "What to render (default " + RenderSettings{}.integrator + ")")
-      ->check(CLI::IsMember(integrator_names()));
-  add_number(*c, "--spp", o->spp, "Primary samples per pixel (default 8)");
-  add_number(*c, "--obs-rays", o->obs_rays, "Obscurance rays per hit (default 5; ao: rays per sample, default 1)");
-  add_number(*c, "--threads", o->threads, "Worker threads (default: all cores)");
-  add_number(*c, "--width", o->width, "Image width (default 800)");
-  add_number(*c, "--height", o->height, "Image height (default 600)");
-  add_number(*c, "--max-depth", o->max_depth, "Specular recursion depth (default 6) / path tracer's path length cap");
-  add_number(*c, "--ao-distance", o->ao_distance, "ao integrator's maxdistance (default 0: dmax)");
   c->add_option("-o,--output", o->outputs, "Output image(s): .png (tone-mapped final) and/or .exr (all AOVs)");
   c->add_option("--stats-json", o->stats_json, "Write timing and ray counts as JSON");
-  add_number(*c, "--exposure", o->exposure,
-             "PNG exposure in stops, " + std::to_string(-kMaxExposure) + " to " + std::to_string(kMaxExposure) +
-                 " (default 0)");
-  c->add_option("--png-aov", o->png_aov,
-                 "AOV written to PNG outputs (default final; the obscurance integrator's: " +
-                     join(integrator_aov_names(RenderSettings{}.integrator)) + ")");
-  c->add_flag("--progress", o->progress, "Draw the progress bar even when stderr is not a terminal");
-  CLI::Option* adaptive =
-      c->add_flag("--adaptive", o->adaptive, "Adaptive obscurances: batches of --obs-rays until the standard error of W "
-                                             "is below --target-error (section 8.3.1)");
-  CLI::Option* target = add_number(*c, "--target-error", o->target_error, "Standard error of W to stop at (with --adaptive)");
-  CLI::Option* max_rays = add_number(*c, "--max-rays", o->max_rays, "Most obscurance rays per hit with --adaptive (default 256)");
-  adaptive->needs(target);
-  target->needs(adaptive);
-  max_rays->needs(adaptive);
-  o->sparse.add_to(*c, "pixels");
-  o->estimator.add_to(*c);
+  o->render.add_to(*c);
   return [o] { return run_render(*o); };
 }
 

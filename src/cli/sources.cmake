@@ -2,11 +2,14 @@ set(OBSCURA_CLI_SOURCES
   src/cli/bake_command.cpp
   src/cli/diff_command.cpp
   src/cli/estimator_options.cpp
+  src/cli/ffmpeg_video.cpp
+  src/cli/frame_pattern.cpp
   src/cli/info_command.cpp
   src/cli/main.cpp
   src/cli/probe_command.cpp
   src/cli/progress_bar.cpp
   src/cli/render_command.cpp
+  src/cli/render_options.cpp
   src/cli/scene_setup.cpp
   src/cli/sparse_options.cpp
   src/cli/study_command.cpp
