@@ -15,5 +15,6 @@ Command add_probe_command(CLI::App& app);
 Command add_diff_command(CLI::App& app);
 Command add_info_command(CLI::App& app);
 Command add_study_command(CLI::App& app);
+Command add_animate_command(CLI::App& app);
 
 }  // namespace obscura::cli
