@@ -63,6 +63,28 @@ class Transform {
     return dot(c0, cross(c1, c2)) < 0;
   }
   float at(int row, int col) const { return a_[row][col]; }
+  // The inverse (in double precision, then rounded), for a non-singular transform.
+  Transform inverse() const {
+    double m[3][3];
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) m[i][j] = a_[i][j];
+    const double c00 = m[1][1] * m[2][2] - m[1][2] * m[2][1], c01 = m[1][2] * m[2][0] - m[1][0] * m[2][2],
+                 c02 = m[1][0] * m[2][1] - m[1][1] * m[2][0];
+    const double det = m[0][0] * c00 + m[0][1] * c01 + m[0][2] * c02;
+    const double inv[3][3] = {{c00 / det, (m[0][2] * m[2][1] - m[0][1] * m[2][2]) / det, (m[0][1] * m[1][2] - m[0][2] * m[1][1]) / det},
+                              {c01 / det, (m[0][0] * m[2][2] - m[0][2] * m[2][0]) / det, (m[0][2] * m[1][0] - m[0][0] * m[1][2]) / det},
+                              {c02 / det, (m[0][1] * m[2][0] - m[0][0] * m[2][1]) / det, (m[0][0] * m[1][1] - m[0][1] * m[1][0]) / det}};
+    Transform out;
+    for (int i = 0; i < 3; ++i) {
+      double t = 0;
+      for (int j = 0; j < 3; ++j) {
+        out.a_[i][j] = static_cast<float>(inv[i][j]);
+        t -= inv[i][j] * a_[j][3];
+      }
+      out.a_[i][3] = static_cast<float>(t);
+    }
+    return out;
+  }
 
  private:
   Vec3 linear(Vec3 v) const {

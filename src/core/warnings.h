@@ -11,10 +11,20 @@ namespace obscura {
 class Warnings {
  public:
   Warnings() = default;
-  // Movable so scenes can be returned by value; the mutex itself is never moved.
+  // Movable so scenes can be returned by value, copyable so a scene's frame can be a copy of it
+  // (scene/scene_at_frame.h); the mutex itself is never moved or copied.
   Warnings(Warnings&& o) noexcept : entries_(std::move(o.entries_)) {}
   Warnings& operator=(Warnings&& o) noexcept {
     entries_ = std::move(o.entries_);
+    return *this;
+  }
+  Warnings(const Warnings& o) : entries_(o.copy_entries()) {}
+  Warnings& operator=(const Warnings& o) {
+    if (this != &o) {
+      auto entries = o.copy_entries();
+      std::lock_guard<std::mutex> lock(mutex_);
+      entries_ = std::move(entries);
+    }
     return *this;
   }
   // `category` groups repeats ("degenerate triangles skipped"); `example` names the first instance.
@@ -42,6 +52,10 @@ class Warnings {
     size_t count = 0;
     std::string example;
   };
+  std::map<std::string, Entry> copy_entries() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return entries_;
+  }
   mutable std::mutex mutex_;
   std::map<std::string, Entry> entries_;
 };

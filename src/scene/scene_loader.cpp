@@ -9,11 +9,13 @@
 #include "scene/auto_camera.h"
 #include "scene/builtin_scenes.h"
 #include "scene/mesh_import.h"
+#include "scene/scene_at_frame.h"
 #include "scene/scene_json.h"
 
 namespace obscura {
+namespace {
 
-Scene load_scene(const std::string& path_or_builtin) {
+Scene load_rest_pose(const std::string& path_or_builtin) {
   const std::string prefix = "builtin:";
   if (path_or_builtin.rfind(prefix, 0) == 0) {
     std::optional<Scene> scene = make_builtin_scene(path_or_builtin.substr(prefix.size()));
@@ -62,6 +64,14 @@ Scene load_scene(const std::string& path_or_builtin) {
     scene.settings["obscurance"]["open_ambient"] = kMeshFileOpenAmbient;
     scene.settings["obscurance"]["ambient"] = "analytic";
   }
+  return scene;
+}
+
+}  // namespace
+
+Scene load_scene(const std::string& path_or_builtin) {
+  Scene scene = load_rest_pose(path_or_builtin);
+  if (scene.animation) scene.animation_bounds = animation_world_bounds(scene);
   return scene;
 }
 

@@ -1,0 +1,20 @@
+// A frame of an animated scene as a static scene: what every consumer of a Scene reads.
+#pragma once
+
+#include "scene/scene.h"
+
+namespace obscura {
+
+// A static copy of `scene` at `frame`: moved meshes transformed on the CPU by
+// Animation::object_motion (positions as points, normals as normals), camera, lights and area
+// light emissions from their tracks. `animation` and `animation_bounds` are kept, so callers
+// still know the frame range and every frame shares the same dmax and light-shooting disc.
+// Throws InputError naming the scene when it has no animation or `frame` is outside its range.
+Scene scene_at_frame(const Scene& scene, double frame);
+
+// The union of the world bounds of the rest pose and of every integer frame of the animation,
+// from the transformed vertices (exact, unlike transformed corners of the rest bounds); the
+// rest bounds for a static scene. Costs frames x moving vertices.
+Bounds3 animation_world_bounds(const Scene& scene);
+
+}  // namespace obscura
