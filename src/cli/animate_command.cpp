@@ -123,13 +123,16 @@ class FrameManifest {
       json_ = nlohmann::json::object();
     }
   }
-  bool vouches(const std::string& pattern, int frame, const std::string& digest) const {
+  // Patterns by their file name: the manifest sits in their directory, however it was typed.
+  bool vouches(const FramePattern& p, int frame, const std::string& digest) const {
+    const std::string pattern = std::filesystem::path(p.pattern()).filename().string();
     if (!json_.contains("outputs") || !json_["outputs"].contains(pattern)) return false;
     const nlohmann::json& frames = json_["outputs"][pattern];
     const std::string key = std::to_string(frame);
     return frames.is_object() && frames.contains(key) && frames[key] == digest;
   }
-  void record(const std::string& pattern, int frame, const std::string& digest) {
+  void record(const FramePattern& p, int frame, const std::string& digest) {
+    const std::string pattern = std::filesystem::path(p.pattern()).filename().string();
     json_["version"] = 1;
     json_["outputs"][pattern][std::to_string(frame)] = digest;
     write_file_atomically(path_, json_.dump(1) + "\n");
@@ -218,7 +221,7 @@ int run_animate(const AnimateOptions& o) {
           hex(bake_fingerprint(posed, frame_settings(loaded, o.render, posed, camera), BakeElements{}).digest());
       bool done = true;
       for (const FramePattern& p : patterns)
-        done = done && std::filesystem::exists(p.path(frame)) && manifests.at(manifest_path(p)).vouches(p.pattern(), frame, digest);
+        done = done && std::filesystem::exists(p.path(frame)) && manifests.at(manifest_path(p)).vouches(p, frame, digest);
       if (done) {
         ++skipped;
         frame_stats.push_back({{"frame", frame}, {"skipped", true}});
@@ -241,7 +244,7 @@ int run_animate(const AnimateOptions& o) {
         const std::string path = p.path(frame);
         if (is_png(path)) write_png(path, result.image, o.render.png_aov, ToneMap{o.render.exposure});
         else write_image(path, result.image, ToneMap{o.render.exposure});
-        manifests.at(manifest_path(p)).record(p.pattern(), frame, digest);
+        manifests.at(manifest_path(p)).record(p, frame, digest);
       }
       ++rendered;
       seconds += result.seconds;

@@ -1,4 +1,5 @@
 set(OBSCURA_CLI_SOURCES
+  src/cli/animate_command.cpp
   src/cli/bake_command.cpp
   src/cli/diff_command.cpp
   src/cli/estimator_options.cpp
