@@ -15,7 +15,7 @@ void use_bake_sampler_default(const Scene& scene, RenderSettings& render) {
 }
 
 void resolve_bake_defaults(const Scene& scene, BakeSettings& bake) {
-  if (bake.patch_size == 0) bake.patch_size = default_patch_size(scene.bounds());
+  if (bake.patch_size == 0) bake.patch_size = default_patch_size(scene.shared_bounds());
   if (bake.atlas.texels_per_unit == 0 && bake.atlas.resolution == 0) bake.atlas.resolution = kDefaultAtlasResolution;
 }
 

@@ -23,7 +23,7 @@ Baker::Baker(const RayScene& scene, const BakeElements& elements, const BakeSett
     : scene_(scene),
       elements_(elements),
       bake_(bake),
-      dmax_(obscurance.dmax ? *obscurance.dmax : default_dmax(scene.bounds())),
+      dmax_(obscurance.dmax ? *obscurance.dmax : default_dmax(scene.scene())),
       ambient_([&] {  // analytic, or shot from the lights with --ambient lightshot/local (VPLs are not baked)
         std::optional<LightShotAmbient> shot;
         return resolve_ambient(scene, obscurance, render.seed, &shot, &field_);

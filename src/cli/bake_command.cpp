@@ -28,6 +28,7 @@ namespace {
 
 struct BakeOptions {
   std::string scene;
+  std::optional<int> frame;
   std::string target = bake_target_name(BakeSettings{}.target);
   std::vector<std::string> outputs;
   uint32_t rays = BakeSettings{}.rays;
@@ -142,7 +143,7 @@ void print_summary(const BakeResult& r, const BakeSettings& bake, double build_s
 }
 
 int run_bake_command(const BakeOptions& o) {
-  LoadedScene loaded = load_for_command(o.scene);
+  LoadedScene loaded = load_for_command(o.scene, o.frame);
   BakeRequest request;
   request.obscurance = loaded.obscurance;
   request.render = loaded.render;
@@ -219,6 +220,7 @@ Command add_bake_command(CLI::App& app) {
   CLI::App* c = app.add_subcommand("bake", "Bake obscurance maps: per vertex, per patch or into a lightmap atlas");
   c->add_option("scene", o->scene, "Scene: builtin:NAME, a .json scene, or a mesh file (.obj .ply .gltf .glb)")
       ->required();
+  add_frame_option(*c, o->frame);
   c->add_option("--target", o->target, "The elements that get a value (default " + o->target + ")")
       ->check(CLI::IsMember(bake_target_names()));
   c->add_option("-o,--output", o->outputs, "Output(s) by extension: " + output_formats_help());

@@ -19,10 +19,48 @@ namespace {
 
 struct InfoOptions {
   std::string scene;
+  std::optional<int> frame;
   bool json = false;
   std::optional<uint32_t> lightshot_paths, ambient_cells;
   std::optional<float> lightshot_error;
 };
+
+// The animation's frame range and what its tracks animate; null for a static scene.
+nlohmann::json animation_json(const Scene& scene) {
+  if (!scene.animation) return nullptr;
+  const Animation& a = *scene.animation;
+  nlohmann::json moving = nlohmann::json::array(), camera = nlohmann::json::array(), lights = nlohmann::json::array();
+  for (size_t i = 0; i < scene.objects.size(); ++i)
+    if (a.moves(i)) moving.push_back(scene.objects[i].name);
+  for (const auto& [name, empty] : {std::pair<const char*, bool>{"position", a.camera.position.empty()},
+                                    {"look_at", a.camera.look_at.empty()}, {"up", a.camera.up.empty()},
+                                    {"fov", a.camera.fov.empty()}})
+    if (!empty) camera.push_back(name);
+  for (const PointLightTracks& t : a.point_lights) lights.push_back(scene.point_lights[t.light].name);
+  for (const DirectionalLightTracks& t : a.directional_lights) lights.push_back(scene.directional_lights[t.light].name);
+  for (const EmissionTrack& t : a.emissions) lights.push_back(scene.objects[t.object].name);
+  return {{"fps", a.fps},
+          {"frames", {a.first_frame, a.last_frame}},
+          {"seconds", (a.last_frame - a.first_frame) / a.fps},
+          {"moving_objects", moving},
+          {"camera_tracks", camera},
+          {"light_tracks", lights}};
+}
+
+void print_animation(const Scene& scene) {
+  const nlohmann::json a = animation_json(scene);
+  if (a.is_null()) return;
+  const auto list = [](const nlohmann::json& names) {
+    std::string s;
+    for (const auto& n : names) s += (s.empty() ? "" : ", ") + n.get<std::string>();
+    return s.empty() ? std::string("none") : s;
+  };
+  std::printf("animation    frames %d .. %d at %g fps (%.3g s)\n", a["frames"][0].get<int>(), a["frames"][1].get<int>(),
+              a["fps"].get<double>(), a["seconds"].get<double>());
+  std::printf("  moving     %s\n", list(a["moving_objects"]).c_str());
+  std::printf("  camera     %s\n", list(a["camera_tracks"]).c_str());
+  std::printf("  lights     %s\n", list(a["light_tracks"]).c_str());
+}
 
 int run_info(const InfoOptions& o) {
   ObscuranceSettings shooting;  // render's --lightshot-paths etc., with the same checks
@@ -30,7 +68,7 @@ int run_info(const InfoOptions& o) {
   if (o.lightshot_error) shooting.lightshot_error = *o.lightshot_error;
   if (o.ambient_cells) shooting.ambient_cells = *o.ambient_cells;
   validate(shooting);
-  const LoadedScene loaded = load_for_command(o.scene);
+  const LoadedScene loaded = load_for_command(o.scene, o.frame);
   const Scene& scene = loaded.scene;
   const Bounds3 bounds = scene.bounds();
   size_t emissive_triangles = 0;
@@ -102,7 +140,8 @@ int run_info(const InfoOptions& o) {
       {"IA", {{"color_bleeding", to_json_array(with_cb.ambient_intensity)},
               {"no_color_bleeding", to_json_array(without_cb.ambient_intensity)}}},
       {"IA_source", ambient_source_name(with_cb.source)},
-      {"default_dmax", default_dmax(bounds)},
+      {"default_dmax", default_dmax(scene)},
+      {"animation", animation_json(scene)},
       {"lightshot", lightshot},
       {"warnings", scene.warnings.summary()}};
   if (o.json) {
@@ -151,7 +190,8 @@ int run_info(const InfoOptions& o) {
   } else {
     std::printf("light shot   no light reached any surface\n");
   }
-  std::printf("default dmax %.4g\n", default_dmax(bounds));
+  std::printf("default dmax %.4g%s\n", default_dmax(scene), scene.animation ? " (from the bounds over every frame)" : "");
+  print_animation(scene);
   return 0;
 }
 
@@ -161,6 +201,7 @@ Command add_info_command(CLI::App& app) {
   auto o = std::make_shared<InfoOptions>();
   CLI::App* c = app.add_subcommand("info", "Print a scene's triangles, bounds, materials, lights, Rave and IA");
   c->add_option("scene", o->scene, "Scene: builtin:NAME, a .json scene, or a mesh file")->required();
+  add_frame_option(*c, o->frame);
   c->add_flag("--json", o->json, "Print JSON");
   const ObscuranceSettings d;
   add_number(*c, "--lightshot-paths", o->lightshot_paths,

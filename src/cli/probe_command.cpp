@@ -20,12 +20,13 @@ namespace {
 
 struct ProbeOptions {
   std::string scene, point, normal;
+  std::optional<int> frame;
   uint32_t rays = 1024;
   EstimatorOptions estimator;
 };
 
 int run_probe(const ProbeOptions& o) {
-  LoadedScene loaded = load_for_command(o.scene);
+  LoadedScene loaded = load_for_command(o.scene, o.frame);
   o.estimator.apply(loaded.obscurance, loaded.render);
   validate(loaded.obscurance);
   validate(loaded.render);
@@ -50,7 +51,7 @@ int run_probe(const ProbeOptions& o) {
   const AmbientTerm ambient = resolve_ambient(scene, loaded.obscurance, loaded.render.seed, &shot, &field);
   // The IA a render multiplies by at this point: the local term's value here, or the one IA.
   const Rgb ia = ambient.source == AmbientSource::kLocal && field ? field->at(p, n) : ambient.ambient_intensity;
-  const float dmax = loaded.obscurance.dmax ? *loaded.obscurance.dmax : default_dmax(scene.bounds());
+  const float dmax = loaded.obscurance.dmax ? *loaded.obscurance.dmax : default_dmax(loaded.scene);
   const auto falloff = make_falloff(loaded.obscurance.rho);
   const auto sampler = make_sampler(loaded.render.sampler, o.rays, loaded.render.seed);
   const ObscuranceEstimator estimator(scene, *falloff, *sampler, dmax, loaded.obscurance.color_bleeding,
@@ -80,6 +81,7 @@ Command add_probe_command(CLI::App& app) {
   auto o = std::make_shared<ProbeOptions>();
   CLI::App* c = app.add_subcommand("probe", "Estimate the obscurance W at one surface point (prints JSON)");
   c->add_option("scene", o->scene, "Scene: builtin:NAME, a .json scene, or a mesh file")->required();
+  add_frame_option(*c, o->frame);
   c->add_option("--point", o->point, "Surface point x,y,z")->required()->check(number_list({3}, "x,y,z"));
   c->add_option("--normal", o->normal, "Surface normal x,y,z (normalised for you)")
       ->required()

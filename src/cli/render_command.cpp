@@ -28,6 +28,7 @@ namespace {
 
 struct RenderOptions {
   std::string scene;
+  std::optional<int> frame;
   std::optional<std::string> integrator;
   std::optional<uint32_t> spp, obs_rays, threads, width, height, max_depth;
   std::optional<float> ao_distance, target_error;
@@ -49,7 +50,7 @@ constexpr int kMaxExposure = 64;
 bool is_png(const std::string& path) { return lower_extension(path) == ".png"; }
 
 int run_render(const RenderOptions& o) {
-  LoadedScene loaded = load_for_command(o.scene);
+  LoadedScene loaded = load_for_command(o.scene, o.frame);
   RenderSettings& render = loaded.render;
   ObscuranceSettings& obscurance = loaded.obscurance;
   o.estimator.apply(obscurance, render);
@@ -106,7 +107,7 @@ int run_render(const RenderOptions& o) {
     else write_image(out, result.image, ToneMap{o.exposure});
   }
   const AmbientTerm analytic = resolve_ambient(loaded.scene, obscurance);
-  const float dmax = obscurance.dmax ? *obscurance.dmax : default_dmax(scene.bounds());
+  const float dmax = obscurance.dmax ? *obscurance.dmax : default_dmax(loaded.scene);
   const double mrays = result.rays.total() / result.seconds / 1e6;
   std::fprintf(stderr,
                "obscura: %s %ux%u, %u spp%s: %.3f s (+%.3f s BVH build), %s rays (camera %s, "
@@ -206,6 +207,7 @@ Command add_render_command(CLI::App& app) {
   CLI::App* c = app.add_subcommand("render", "Render a scene (obscurances, path tracing or ambient occlusion)");
   c->add_option("scene", o->scene, "Scene: builtin:NAME, a .json scene, or a mesh file (.obj .ply .gltf .glb)")
       ->required();
+  add_frame_option(*c, o->frame);
   c->add_option("--integrator", o->integrator, "What to render (default " + RenderSettings{}.integrator + ")")
       ->check(CLI::IsMember(integrator_names()));
   add_number(*c, "--spp", o->spp, "Primary samples per pixel (default 8)");

@@ -3,13 +3,16 @@
 #include <cstdio>
 
 #include "core/json_keys.h"
+#include "cli/number_options.h"
 #include "scene/auto_camera.h"
+#include "scene/scene_at_frame.h"
 #include "scene/scene_loader.h"
 
 namespace obscura::cli {
 
-LoadedScene load_for_command(const std::string& path) {
+LoadedScene load_for_command(const std::string& path, std::optional<int> frame) {
   LoadedScene loaded{load_scene(path), {}, {}, {}};
+  if (frame) loaded.scene = scene_at_frame(loaded.scene, *frame);
   const nlohmann::json& settings = loaded.scene.settings;
   check_known_keys(settings, "", {"render", "obscurance"}, loaded.scene.source);
   const std::string& file = loaded.scene.source;
@@ -22,6 +25,10 @@ LoadedScene load_for_command(const std::string& path) {
   print_warnings(loaded.scene);
   print_warnings(doubtful_settings(loaded.obscurance, SettingOrigin{file, "/obscurance"}));
   return loaded;
+}
+
+void add_frame_option(CLI::App& command, std::optional<int>& frame) {
+  add_number(command, "--frame", frame, "The scene at this frame of its animation (see `obscura info` for the range)");
 }
 
 void print_warnings(const std::vector<std::string>& lines) {

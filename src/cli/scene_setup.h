@@ -1,6 +1,9 @@
 // Loading a scene for a command: the scene, its settings blocks read strictly, warnings printed.
 #pragma once
 
+#include <CLI/CLI.hpp>
+
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,8 +19,13 @@ struct LoadedScene {
   Camera camera;  // the scene's own, or one framing its bounds
 };
 
-// Throws InputError naming the file and key for a settings block out of range.
-LoadedScene load_for_command(const std::string& path);
+// Throws InputError naming the file and key for a settings block out of range. With `frame`, the
+// scene at that frame of its animation (scene/scene_at_frame.h; an InputError naming the frame
+// range when it is outside it or the scene has no animation).
+LoadedScene load_for_command(const std::string& path, std::optional<int> frame = std::nullopt);
+
+// `--frame N` for the commands that take a scene at one frame (render, bake, probe, info).
+void add_frame_option(CLI::App& command, std::optional<int>& frame);
 
 // One "obscura: warning:" line each on stderr.
 void print_warnings(const std::vector<std::string>& lines);

@@ -99,7 +99,7 @@ int run_sparse(const StudySparseOptions& o) {
   const uint32_t threads = loaded.render.threads;
   EmbreeDevice device(threads);
   const RayScene scene(device, loaded.scene);
-  const float dmax = obscurance.dmax ? *obscurance.dmax : default_dmax(scene.bounds());
+  const float dmax = obscurance.dmax ? *obscurance.dmax : default_dmax(loaded.scene);
   const auto falloff = make_falloff(obscurance.rho);
   const auto sampler = make_sampler(sampler_name, o.rays, seed);
   const ObscuranceEstimator estimator(scene, *falloff, *sampler, dmax, obscurance.color_bleeding,

@@ -40,14 +40,14 @@ AmbientFieldSettings field_settings(const ObscuranceSettings& settings) {
 std::shared_ptr<AmbientField> measure_field(const RayScene& scene, const ObscuranceSettings& settings, uint64_t seed,
                                             uint32_t paths, Rgb average_reflectivity, LightShotAmbient* shot) {
   const AmbientFieldSettings fs = field_settings(settings);
-  auto field = std::make_shared<AmbientField>(scene.bounds(), fs);
+  auto field = std::make_shared<AmbientField>(scene.scene().shared_bounds(), fs);
   *shot = shoot_from_lights(scene, paths, hash_combine(seed, 0x4c53), settings.vpls,
                             [&](const PhotonArrival* a, size_t n) { field->add_arrivals(a, n); });
   const Rgb rave = settings.average_reflectivity ? *settings.average_reflectivity
                    : shot->valid()               ? shot->average_reflectivity
                                                  : average_reflectivity;
   // The render's W: its falloff, dmax, colour bleeding, open value and non-diffuse policy.
-  const float dmax = settings.dmax ? *settings.dmax : default_dmax(scene.bounds());
+  const float dmax = settings.dmax ? *settings.dmax : default_dmax(scene.scene());
   const auto falloff = make_falloff(settings.rho);
   const auto sampler = make_sampler("halton", fs.rays_per_sample, hash_combine(seed, 0x4146));
   const ObscuranceEstimator estimator(scene, *falloff, *sampler, dmax, settings.color_bleeding, rave,
@@ -63,7 +63,7 @@ std::shared_ptr<AmbientField> measure_field(const RayScene& scene, const Obscura
 // Cornell box 4x the paths (a 4 % cell error) moved the indirect light's mean relative error
 // against path tracing only from 0.063 to 0.046, at 4x the cost.
 uint32_t paths_for_error(const RayScene& scene, const ObscuranceSettings& settings, uint64_t seed) {
-  AmbientField pilot(scene.bounds(), field_settings(settings));
+  AmbientField pilot(scene.scene().shared_bounds(), field_settings(settings));
   shoot_from_lights(scene, kPilotPaths, hash_combine(seed, 0x4c53), 0,
                     [&](const PhotonArrival* a, size_t n) { pilot.add_arrivals(a, n); });
   const AmbientField::LightError e = pilot.light_error();

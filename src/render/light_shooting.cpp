@@ -57,7 +57,7 @@ LightShotAmbient shoot_from_lights(const RayScene& scene, uint32_t paths, uint64
   if (lights.has_area_lights() && area_power > 0) sources.push_back({Source::kArea, 0, float(area_power)});
   for (uint32_t i = 0; i < s.point_lights.size(); ++i)
     sources.push_back({Source::kPoint, i, 4 * mean(s.point_lights[i].intensity)});
-  const Bounds3 bounds = scene.bounds();
+  const Bounds3 bounds = s.shared_bounds();  // the same disc at every frame of an animation
   const float radius = bounds.empty() ? 1.0f : 0.5f * length(bounds.diagonal()) * 1.01f;
   for (uint32_t i = 0; i < s.directional_lights.size(); ++i)
     sources.push_back({Source::kDirectional, i, mean(s.directional_lights[i].irradiance) * radius * radius});

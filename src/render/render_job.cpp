@@ -35,6 +35,8 @@ float default_dmax(const Bounds3& bounds) {
   return extent > 0 ? 0.4f * extent : 1.0f;
 }
 
+float default_dmax(const Scene& scene) { return default_dmax(scene.shared_bounds()); }
+
 RenderResult render_image(const RayScene& scene, const Camera& camera, const RenderSettings& render,
                           const ObscuranceSettings& obscurance, Progress* progress) {
   validate(render);
@@ -56,7 +58,7 @@ RenderResult render_image(const RayScene& scene, const Camera& camera, const Ren
                                 lights,
                                 render,
                                 obscurance,
-                                obscurance.dmax ? *obscurance.dmax : default_dmax(scene.bounds()),
+                                obscurance.dmax ? *obscurance.dmax : default_dmax(scene.scene()),
                                 ambient.average_reflectivity,
                                 ambient.ambient_intensity,
                                 vpls ? &result.lightshot->vpls : nullptr};

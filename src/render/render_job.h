@@ -34,6 +34,9 @@ struct RenderResult {
 // dmax used when the user gives none: 0.4 of the scene's largest extent (the dissertation finds a
 // quarter to a half of the scene's size best, 4.3).
 float default_dmax(const Bounds3& bounds);
+// The same for a scene, from its shared bounds: for an animation, the union over every frame, so
+// dmax does not change when an object moves outward (Scene::shared_bounds).
+float default_dmax(const Scene& scene);
 
 // Renders `scene` from `camera`. `progress` may be null; if its cancel flag is set the job stops
 // and throws Cancelled. With obscurance.sparse a cache pass over the pixel-centre hits comes

@@ -202,11 +202,55 @@ Scene cornell_aimed() {
   return s;
 }
 
+// A beach ball's texture: eight segments around its axis, alternately blue and white (linear values), so that its
+// rolling shows.
+std::shared_ptr<const Texture> ball_texture() {
+  std::vector<Rgb> texels;
+  for (int row = 0; row < 2; ++row)
+    for (int col = 0; col < 8; ++col) texels.push_back(col % 2 ? Rgb(0.9f) : Rgb(0.1f, 0.3f, 0.9f));
+  return std::make_shared<const Texture>(8, 2, std::move(texels));
+}
+
+// The Cornell box with a ball (radius 3 cm) rolling without slipping across the floor, in front
+// of the blocks from near the red wall to near the green one, in 3 s at 24 fps: frames 0 to 72.
+// Its path at z = 3 cm passes the short block's front corner 5 mm away. Rolling along -x on a
+// floor facing +y turns it about +z by distance / radius; keys every 6 frames keep each slerp
+// under 180 degrees (70 here), so the turn is uniform.
+Scene cornell_moving() {
+  Scene s = *make_builtin_scene("cornell-box");
+  const float radius = 0.03f, start_x = 0.50f, end_x = 0.06f;
+  const Vec3 start(start_x, radius, 0.03f);
+  Material ball = diffuse("ball", Rgb(1.0f));
+  ball.color_texture = ball_texture();
+  const uint32_t material = s.add_material(ball);
+  add(s, "ball", make_sphere(start, radius, 32, 16), material);
+
+  Animation a;
+  a.fps = 24;
+  a.first_frame = 0;
+  a.last_frame = 72;
+  AnimationNode node;
+  node.rest = Transform::translate(start);  // the sphere was made at `start`, its centre
+  node.rest_translate = start;
+  node.translate.times = {0, 72};
+  node.translate.values = {start, {end_x, radius, start.z}};
+  const double turn_degrees = (start_x - end_x) / radius * 180 / kPi;
+  for (int f = 0; f <= 72; f += 6) {
+    node.rotate.times.push_back(f);
+    node.rotate.values.push_back(Quat::from_axis_angle(static_cast<float>(turn_degrees * f / 72), {0, 0, 1}));
+  }
+  a.nodes.push_back(std::move(node));
+  a.object_node.resize(s.objects.size());
+  a.object_node.back() = 0;
+  s.animation = std::move(a);
+  return s;
+}
+
 }  // namespace
 
 std::vector<std::string> demo_scene_names() {
   return {"kitchen-vase", "kitchen-vase-mirror", "kitchen-vase-glass", "kitchen-vase-wax", "kitchen-vase-mixed",
-          "plant",        "cornell-aimed"};
+          "plant",        "cornell-aimed",       "cornell-moving"};
 }
 
 std::optional<Scene> make_demo_scene(const std::string& name) {
@@ -217,6 +261,7 @@ std::optional<Scene> make_demo_scene(const std::string& name) {
     if (variant == "mirror" || variant == "glass" || variant == "wax" || variant == "mixed") scene = kitchen(variant);
   } else if (name == "plant") scene = plant();
   else if (name == "cornell-aimed") scene = cornell_aimed();
+  else if (name == "cornell-moving") scene = cornell_moving();
   if (scene) scene->source = "builtin:" + name;
   return scene;
 }

@@ -8,6 +8,8 @@
 //   shape is an alpha texture generated in memory) against a wall, lit by the sun and a lamp.
 // "cornell-aimed": the Cornell box with its lamp turned to face the red wall from 0.13 m away, so
 //   the red wall is the important secondary reflector of 4.4.
+// "cornell-moving": the Cornell box with a striped ball rolling without slipping across the floor
+//   in front of the blocks, frames 0 to 72 at 24 fps (an animated scene, scene/animation.h).
 #pragma once
 
 #include <optional>

@@ -158,7 +158,7 @@ SamplerStudyResult run_sampler_study(const RayScene& scene, const Camera& camera
   if (study.samplers.empty()) study.samplers = sampler_names();
   validate(study);
   validate(obscurance);
-  const float dmax = obscurance.dmax ? *obscurance.dmax : default_dmax(scene.bounds());
+  const float dmax = obscurance.dmax ? *obscurance.dmax : default_dmax(scene.scene());
   const Rgb rave = resolve_ambient(scene.scene(), obscurance).average_reflectivity;
   const auto falloff = make_falloff(obscurance.rho);
   tbb::task_arena arena(study.threads > 0 ? static_cast<int>(study.threads) : tbb::task_arena::automatic);
