@@ -26,6 +26,7 @@ namespace {
 
 struct RenderCommandOptions {
   std::string scene;
+  std::optional<int> frame;
   std::vector<std::string> outputs;
   std::string stats_json;
   RenderOptions render;
@@ -34,7 +35,7 @@ struct RenderCommandOptions {
 constexpr const char* kDefaultOutput = "render.png";
 
 int run_render(const RenderCommandOptions& o) {
-  LoadedScene loaded = load_for_command(o.scene);
+  LoadedScene loaded = load_for_command(o.scene, o.frame);
   o.render.apply(loaded);
   const RenderSettings& render = loaded.render;
   const ObscuranceSettings& obscurance = loaded.obscurance;
@@ -59,7 +60,7 @@ int run_render(const RenderCommandOptions& o) {
     else write_image(out, result.image, ToneMap{o.render.exposure});
   }
   const AmbientTerm analytic = resolve_ambient(loaded.scene, obscurance);
-  const float dmax = obscurance.dmax ? *obscurance.dmax : default_dmax(scene.bounds());
+  const float dmax = obscurance.dmax ? *obscurance.dmax : default_dmax(loaded.scene);
   const double mrays = result.rays.total() / result.seconds / 1e6;
   std::fprintf(stderr,
                "obscura: %s %ux%u, %u spp%s: %.3f s (+%.3f s BVH build), %s rays (camera %s, "
@@ -159,6 +160,7 @@ Command add_render_command(CLI::App& app) {
   CLI::App* c = app.add_subcommand("render", "Render a scene (obscurances, path tracing or ambient occlusion)");
   c->add_option("scene", o->scene, "Scene: builtin:NAME, a .json scene, or a mesh file (.obj .ply .gltf .glb)")
       ->required();
+  add_frame_option(*c, o->frame);
   c->add_option("-o,--output", o->outputs, "Output image(s): .png (tone-mapped final) and/or .exr (all AOVs)");
   c->add_option("--stats-json", o->stats_json, "Write timing and ray counts as JSON");
   o->render.add_to(*c);
