@@ -91,7 +91,7 @@ TEST_F(AnimateCli, AnInterruptedJobKeepsItsFinishedFramesAndResumes) {
   // Frames of about a second each; SIGINT after 2.5 s lands inside a frame.
   const std::string command = "animate builtin:cornell-moving --frames 0:5 --width 240 --height 180 --spp 16 --threads 1 -o " +
                               path("f_####.png") + " --stats-json " + path("a.json");
-  const Result r = obscura::testing::run_command("timeout -s INT 2.5 " + obscura::testing::obscura_binary(), command);
+  const Result r = obscura::testing::run_command("timeout --preserve-status -s INT 2.5 " + obscura::testing::obscura_binary(), command);
   if (r.exit_code == 0) GTEST_SKIP() << "the job finished before the interrupt";
   ASSERT_EQ(r.exit_code, 130) << r.output;
   EXPECT_NE(r.output.find("the same command resumes"), std::string::npos) << r.output;
@@ -127,7 +127,7 @@ TEST_F(AnimateCli, TheVideoHoldsTheFrames) {
   EXPECT_EQ(p["height"], 30);
   // Frame 3 of the video is frame 3's PNG up to H.264's loss.
   const Result extract = obscura::testing::run_command(
-      "ffmpeg", "-v error -nostdin -y -i " + path("v.mp4") + " -vf select=eq(n\\,3) -frames:v 1 " + path("x.png"));
+      "ffmpeg", "-v error -nostdin -y -i " + path("v.mp4") + " -vf 'select=eq(n\\,3)' -frames:v 1 " + path("x.png"));
   ASSERT_EQ(extract.exit_code, 0) << extract.output;
   const obscura::Image decoded = obscura::read_image(path("x.png")), frame = obscura::read_image(path("v_frames/frame_0003.png"));
   ASSERT_EQ(decoded.width, frame.width);
@@ -152,7 +152,7 @@ TEST_F(AnimateCli, BadInputFailsBeforeAnyWork) {
       {"animate builtin:cornell-moving -o " + path("frame.png"), "frame number pattern", 1},
       {"animate builtin:cornell-moving -o " + path("f_####.gif"), "unknown image format", 1},
       {"animate builtin:cornell-moving -o " + path("missing/f_####.png"), "cannot write", 3},
-      {"animate builtin:cornell-moving --spp 0 -o " + path("f_####.png"), "--spp", 2},
+      {"animate builtin:cornell-moving --spp 0 -o " + path("f_####.png"), "--spp", 1},
   };
   for (const Case& c : cases) {
     const Result r = run(c.args);
