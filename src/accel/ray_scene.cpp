@@ -84,13 +84,50 @@ Ray spawn_ray_to(Vec3 p, Vec3 ng, Vec3 target) {
   return r;
 }
 
-RayScene::RayScene(const EmbreeDevice& device, const Scene& scene) : scene_(scene) {
+namespace {
+
+RTCScene new_scene(const EmbreeDevice& device) {
+  RTCScene scene = rtcNewScene(device.handle());
+  rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST);
+  rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_MEDIUM);
+  return scene;
+}
+
+// Row-major 3x4, Embree's RTC_FORMAT_FLOAT3X4_ROW_MAJOR.
+void set_instance_transform(RTCGeometry instance, const Transform& t) {
+  float m[12];
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) m[4 * r + c] = t.at(r, c);
+  rtcSetGeometryTransform(instance, 0, RTC_FORMAT_FLOAT3X4_ROW_MAJOR, m);
+}
+
+bool finite(const Transform& t) {
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c)
+      if (!std::isfinite(t.at(r, c))) return false;
+  return true;
+}
+
+}  // namespace
+
+RayScene::RayScene(const EmbreeDevice& device, const Scene& scene, const RaySceneOptions& options)
+    : scene_(scene), device_(&device) {
   const auto start = std::chrono::steady_clock::now();
-  handle_ = rtcNewScene(device.handle());
-  rtcSetSceneFlags(handle_, RTC_SCENE_FLAG_ROBUST);
-  rtcSetSceneBuildQuality(handle_, RTC_BUILD_QUALITY_MEDIUM);
+  const uint32_t object_count = static_cast<uint32_t>(scene.objects.size());
+  dynamic_slot_.assign(object_count, -1);
+  for (uint32_t object : options.dynamic_objects) {
+    if (object >= object_count)
+      throw InputError(scene.source, "dynamic_objects",
+                       "object " + std::to_string(object) + " out of range (the scene has " + std::to_string(object_count) + ")");
+    if (dynamic_slot_[object] >= 0)
+      throw InputError(scene.source, "dynamic_objects", "object '" + scene.objects[object].name + "' named twice");
+    dynamic_slot_[object] = static_cast<int32_t>(dynamic_.size());
+    dynamic_.push_back({object});
+  }
+  handle_ = new_scene(device);
+  if (!dynamic_.empty()) static_scene_ = new_scene(device);
   alpha_cuts_.reserve(scene.objects.size());  // filter functions point into it: no reallocation
-  for (uint32_t id = 0; id < scene.objects.size(); ++id) {
+  for (uint32_t id = 0; id < object_count; ++id) {
     const TriangleMesh& mesh = scene.objects[id].mesh;
     RTCGeometry geometry = rtcNewGeometry(device.handle(), RTC_GEOMETRY_TYPE_TRIANGLE);
     // Embree may read 16 bytes from the last vertex: one spare float3 of padding.
@@ -118,18 +155,91 @@ RayScene::RayScene(const EmbreeDevice& device, const Scene& scene) : scene_(scen
       rtcSetGeometryOccludedFilterFunction(geometry, alpha_filter);
     }
     rtcCommitGeometry(geometry);
-    rtcAttachGeometryByID(handle_, geometry, id);
+    // Every geometry keeps the object's index as its id, in whichever scene holds it, so a hit's
+    // geomID is the object for flat and instanced scenes alike (the instance id is not needed).
+    if (dynamic_.empty()) {
+      rtcAttachGeometryByID(handle_, geometry, id);
+      bounds_.extend(mesh.bounds());
+    } else if (is_dynamic(id)) {
+      Dynamic& d = dynamic_[dynamic_slot_[id]];
+      d.scene = new_scene(device);
+      rtcAttachGeometryByID(d.scene, geometry, id);
+      rtcCommitScene(d.scene);
+      d.instance = rtcNewGeometry(device.handle(), RTC_GEOMETRY_TYPE_INSTANCE);
+      rtcSetGeometryInstancedScene(d.instance, d.scene);
+      d.dirty = true;  // placed at the identity until set_transform
+      rtcAttachGeometryByID(handle_, d.instance, id);
+    } else {
+      rtcAttachGeometryByID(static_scene_, geometry, id);
+      static_bounds_.extend(mesh.bounds());
+    }
     rtcReleaseGeometry(geometry);
-    bounds_.extend(mesh.bounds());
   }
-  rtcCommitScene(handle_);
+  if (static_scene_) {
+    rtcCommitScene(static_scene_);
+    RTCGeometry instance = rtcNewGeometry(device.handle(), RTC_GEOMETRY_TYPE_INSTANCE);
+    rtcSetGeometryInstancedScene(instance, static_scene_);
+    set_instance_transform(instance, Transform());
+    rtcCommitGeometry(instance);
+    rtcAttachGeometryByID(handle_, instance, object_count);  // an id no object has
+    rtcReleaseGeometry(instance);
+    commit();
+  } else {
+    rtcCommitScene(handle_);
+  }
   device.check("building the ray-tracing scene");
-  packet_streams_ = scene.triangle_count() <= kPacketStreamTriangles;
+  // Packet streams can move a hit's t by an ULP with the rays grouped alongside: with objects
+  // that move, every ray answers alone, so recomputing any subset gives the same bits.
+  packet_streams_ = dynamic_.empty() && scene.triangle_count() <= kPacketStreamTriangles;
   native_packets16_ = rtcGetDeviceProperty(device.handle(), RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED) != 0;
   build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-RayScene::~RayScene() { rtcReleaseScene(handle_); }
+void RayScene::set_transform(uint32_t object, const Transform& rest_to_world) {
+  if (!is_dynamic(object)) {
+    const std::string name = object < scene_.objects.size() ? "'" + scene_.objects[object].name + "'" : std::to_string(object);
+    throw InputError(scene_.source, "set_transform", "object " + name + " was not made dynamic when the ray scene was built");
+  }
+  if (!finite(rest_to_world))
+    throw InputError(scene_.source, "set_transform", "transform of '" + scene_.objects[object].name + "' is not finite");
+  Dynamic& d = dynamic_[dynamic_slot_[object]];
+  d.pending = rest_to_world;
+  d.dirty = true;
+}
+
+void RayScene::commit() {
+  if (dynamic_.empty()) return;
+  for (Dynamic& d : dynamic_) {
+    if (!d.dirty) continue;
+    d.transform = d.pending;
+    d.dirty = false;
+    set_instance_transform(d.instance, d.transform);
+    rtcCommitGeometry(d.instance);
+    // Exact world bounds (the moved vertices, not the moved rest box), as a flat scene of the
+    // moved mesh would have: linear in the object's vertices, paid only for objects that moved.
+    d.bounds = Bounds3();
+    for (const Vec3& p : scene_.objects[d.object].mesh.positions) d.bounds.extend(d.transform.point(p));
+  }
+  rtcCommitScene(handle_);
+  device_->check("updating the moving objects");
+  bounds_ = static_bounds_;
+  for (const Dynamic& d : dynamic_) bounds_.extend(d.bounds);
+}
+
+Bounds3 RayScene::object_bounds(uint32_t object) const {
+  if (is_dynamic(object)) return dynamic_[dynamic_slot_[object]].bounds;
+  return scene_.objects.at(object).mesh.bounds();
+}
+
+RayScene::~RayScene() {
+  rtcReleaseScene(handle_);
+  for (Dynamic& d : dynamic_) {
+    if (d.instance) rtcReleaseGeometry(d.instance);
+    if (d.scene) rtcReleaseScene(d.scene);
+  }
+  if (static_scene_) rtcReleaseScene(static_scene_);
+}
+
 
 void RayScene::intersect(RayStream& stream, bool coherent) const {
   if (stream.rays_.empty()) return;
@@ -184,6 +294,9 @@ SurfacePoint RayScene::surface(const Ray& ray, const Hit& hit) const {
                  i2 = mesh.indices[3 * hit.triangle + 2];
   const float b0 = 1.0f - hit.b1 - hit.b2;
   const Vec3 p0 = mesh.positions[i0], p1 = mesh.positions[i1], p2 = mesh.positions[i2];
+  // A dynamic object's hit is found in its rest space (the same triangle and barycentrics):
+  // its surface is the rest one moved by the transform.
+  const Transform* placed = transform(hit.object);
   SurfacePoint s;
   s.object = hit.object;
   s.triangle = hit.triangle;
@@ -191,10 +304,17 @@ SurfacePoint RayScene::surface(const Ray& ray, const Hit& hit) const {
   // Barycentric interpolation is more accurate than origin + t * direction far from the origin.
   s.position = p0 * b0 + p1 * hit.b1 + p2 * hit.b2;
   Vec3 ng = normalize(cross(p1 - p0, p2 - p0));
+  if (placed) {
+    s.position = placed->point(s.position);
+    // As TriangleMesh::apply places a mesh: normals by the inverse transpose, and a mirroring
+    // transform swaps the winding, so the front stays on the normal's side.
+    ng = placed->normal(ng);
+  }
   s.front_face = dot(ng, ray.direction) < 0;
   Vec3 ns = ng;
   if (!mesh.normals.empty()) {
-    const Vec3 n = mesh.normals[i0] * b0 + mesh.normals[i1] * hit.b1 + mesh.normals[i2] * hit.b2;
+    Vec3 n = mesh.normals[i0] * b0 + mesh.normals[i1] * hit.b1 + mesh.normals[i2] * hit.b2;
+    if (placed) n = placed->normal(n);
     const float len = length(n);
     if (len > 0) ns = n / len;
     // Shading normals that disagree with the winding are treated as flipped winding.

@@ -2,12 +2,19 @@
 // Alpha-cut materials (leaf cards) are holes for every ray where their coverage is below the
 // cutoff, by Embree intersection and occlusion filter functions on those objects only; blended
 // ones (glTF BLEND) let each ray through with probability 1 - coverage.
+//
+// Objects named dynamic (RaySceneOptions) can move: each is its own Embree scene built once from
+// its rest mesh (the mesh as stored in Scene) and placed by an instance, the static objects share
+// one BVH instanced once, so a new pose is set_transform() plus a commit of the small top level.
+// Without dynamic objects the scene is one flat BVH, exactly as before.
 #pragma once
 
 #include <embree3/rtcore.h>
 
 #include <memory>
 #include <vector>
+
+#include "core/transform.h"
 
 #include "accel/embree_device.h"
 #include "accel/ray.h"
@@ -29,10 +36,17 @@ struct AlphaCut {
 };
 }  // namespace detail
 
+struct RaySceneOptions {
+  // Objects that may move (indices into Scene::objects): each gets its own BVH placed by an
+  // instance. Empty: one flat BVH of everything.
+  std::vector<uint32_t> dynamic_objects;
+};
+
 class RayScene {
  public:
-  // Compiles `scene`; keeps a reference to it (the scene must outlive this object).
-  RayScene(const EmbreeDevice& device, const Scene& scene);
+  // Compiles `scene`; keeps a reference to it (the scene must outlive this object). Throws
+  // InputError for a dynamic object index out of range or named twice.
+  RayScene(const EmbreeDevice& device, const Scene& scene, const RaySceneOptions& options = {});
   ~RayScene();
   RayScene(const RayScene&) = delete;
   RayScene& operator=(const RayScene&) = delete;
@@ -57,7 +71,26 @@ class RayScene {
   // streams). Embree's rtcOccluded16 where the CPU has 16-wide packets, else its packet stream.
   void occluded(OcclusionStream& stream) const;
 
+  // World-space position and normals of a hit (for dynamic objects, the rest-space surface moved
+  // by the object's transform: positions by Transform::point, normals by Transform::normal).
   SurfacePoint surface(const Ray& ray, const Hit& hit) const;
+
+  // Moving objects. set_transform places dynamic object `object` (rest -> world) from the next
+  // commit() on; commit() applies every pending transform (instance updates and one top-level
+  // rebuild, which depends only on the current transforms, never on earlier ones) and updates
+  // bounds(). Neither is thread-safe against queries. set_transform throws InputError for an
+  // object that is not dynamic or a transform that is not finite.
+  void set_transform(uint32_t object, const Transform& rest_to_world);
+  void commit();
+  bool is_dynamic(uint32_t object) const { return object < dynamic_slot_.size() && dynamic_slot_[object] >= 0; }
+  bool has_dynamic_objects() const { return !dynamic_.empty(); }
+  // The committed transform of a dynamic object; null for a static one (its mesh is in place).
+  const Transform* transform(uint32_t object) const {
+    return is_dynamic(object) ? &dynamic_[dynamic_slot_[object]].transform : nullptr;
+  }
+  // World bounds of one object at its committed pose (its rest vertices moved by the transform).
+  Bounds3 object_bounds(uint32_t object) const;
+
   const Scene& scene() const { return scene_; }
   const Material& material(uint32_t index) const { return scene_.materials[index]; }
   Bounds3 bounds() const { return bounds_; }
@@ -74,6 +107,21 @@ class RayScene {
   bool packet_streams_ = false;  // see intersect(RayStream&)
   bool native_packets16_ = false;  // rtcOccluded16 runs natively (AVX-512)
   std::vector<detail::AlphaCut> alpha_cuts_;  // one per alpha-cut object
+  // With dynamic objects: the static objects' scene (instanced once, identity) and per dynamic
+  // object its own scene and instance.
+  struct Dynamic {
+    uint32_t object;
+    RTCScene scene = nullptr;
+    RTCGeometry instance = nullptr;
+    Transform transform, pending;
+    Bounds3 bounds;  // world, at `transform`
+    bool dirty = false;
+  };
+  RTCScene static_scene_ = nullptr;
+  Bounds3 static_bounds_;
+  std::vector<Dynamic> dynamic_;
+  std::vector<int32_t> dynamic_slot_;  // per object: index into dynamic_, or -1
+  const EmbreeDevice* device_ = nullptr;
 };
 
 

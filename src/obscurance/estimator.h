@@ -114,7 +114,9 @@ class ObscuranceEstimator {
     Rgb constant;   // R of an untextured diffuse material
     bool textured;  // else: look R up at the hit's uv
   };
-  std::vector<ObjectReflectivity> reflectivity_;  // per object
+  // Per object, from its material only: the same at every pose, so an estimator stays valid when
+  // the ray scene's dynamic objects move (RayScene::set_transform).
+  std::vector<ObjectReflectivity> reflectivity_;
   bool any_special_ = false;
 };
 
