@@ -125,7 +125,8 @@ RayScene::RayScene(const EmbreeDevice& device, const Scene& scene, const RayScen
     dynamic_.push_back({object});
   }
   handle_ = new_scene(device);
-  if (!dynamic_.empty()) static_scene_ = new_scene(device);
+  const bool per_object = options.static_layout == StaticLayout::kPerObject;
+  if (!dynamic_.empty() && !per_object) static_scene_ = new_scene(device);
   alpha_cuts_.reserve(scene.objects.size());  // filter functions point into it: no reallocation
   for (uint32_t id = 0; id < object_count; ++id) {
     const TriangleMesh& mesh = scene.objects[id].mesh;
@@ -169,6 +170,18 @@ RayScene::RayScene(const EmbreeDevice& device, const Scene& scene, const RayScen
       rtcSetGeometryInstancedScene(d.instance, d.scene);
       d.dirty = true;  // placed at the identity until set_transform
       rtcAttachGeometryByID(handle_, d.instance, id);
+    } else if (per_object) {
+      RTCScene own = new_scene(device);
+      static_scenes_.push_back(own);
+      rtcAttachGeometryByID(own, geometry, id);
+      rtcCommitScene(own);
+      RTCGeometry instance = rtcNewGeometry(device.handle(), RTC_GEOMETRY_TYPE_INSTANCE);
+      rtcSetGeometryInstancedScene(instance, own);
+      set_instance_transform(instance, Transform());
+      rtcCommitGeometry(instance);
+      rtcAttachGeometryByID(handle_, instance, id);
+      rtcReleaseGeometry(instance);
+      static_bounds_.extend(mesh.bounds());
     } else {
       rtcAttachGeometryByID(static_scene_, geometry, id);
       static_bounds_.extend(mesh.bounds());
@@ -183,10 +196,9 @@ RayScene::RayScene(const EmbreeDevice& device, const Scene& scene, const RayScen
     rtcCommitGeometry(instance);
     rtcAttachGeometryByID(handle_, instance, object_count);  // an id no object has
     rtcReleaseGeometry(instance);
-    commit();
-  } else {
-    rtcCommitScene(handle_);
   }
+  if (!dynamic_.empty()) commit();
+  else rtcCommitScene(handle_);
   device.check("building the ray-tracing scene");
   // Packet streams can move a hit's t by an ULP with the rays grouped alongside: with objects
   // that move, every ray answers alone, so recomputing any subset gives the same bits.
@@ -238,6 +250,7 @@ RayScene::~RayScene() {
     if (d.scene) rtcReleaseScene(d.scene);
   }
   if (static_scene_) rtcReleaseScene(static_scene_);
+  for (RTCScene s : static_scenes_) rtcReleaseScene(s);
 }
 
 

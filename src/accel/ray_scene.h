@@ -36,10 +36,17 @@ struct AlphaCut {
 };
 }  // namespace detail
 
+// Where the static objects go when some objects are dynamic: all in one BVH (instanced once), or
+// each in its own BVH and instance. On a room of four large grids the second traced 2.3-2.5x as
+// fast as the first and 1.3-1.4x as fast as the flat scene (bench/RESULTS.md, issue 12); with
+// many small overlapping objects a top level over all of them may lose instead.
+enum class StaticLayout { kOneBvh, kPerObject };
+
 struct RaySceneOptions {
   // Objects that may move (indices into Scene::objects): each gets its own BVH placed by an
-  // instance. Empty: one flat BVH of everything.
+  // instance. Empty: one flat BVH of everything (and `static_layout` is ignored).
   std::vector<uint32_t> dynamic_objects;
+  StaticLayout static_layout = StaticLayout::kOneBvh;
 };
 
 class RayScene {
@@ -117,7 +124,8 @@ class RayScene {
     Bounds3 bounds;  // world, at `transform`
     bool dirty = false;
   };
-  RTCScene static_scene_ = nullptr;
+  RTCScene static_scene_ = nullptr;        // StaticLayout::kOneBvh
+  std::vector<RTCScene> static_scenes_;    // StaticLayout::kPerObject
   Bounds3 static_bounds_;
   std::vector<Dynamic> dynamic_;
   std::vector<int32_t> dynamic_slot_;  // per object: index into dynamic_, or -1

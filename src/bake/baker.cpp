@@ -19,8 +19,9 @@ void BakeValues::resize(size_t n, bool with_ao) {
 }
 
 Baker::Baker(const RayScene& scene, const BakeElements& elements, const BakeSettings& bake,
-             const ObscuranceSettings& obscurance, const RenderSettings& render)
+             const ObscuranceSettings& obscurance, const RenderSettings& render, ElementKeys keys)
     : scene_(scene),
+      keys_(keys),
       elements_(elements),
       bake_(bake),
       dmax_(obscurance.dmax ? *obscurance.dmax : default_dmax(scene.bounds())),
@@ -68,26 +69,33 @@ ObscuranceEstimate Baker::estimate_patch(size_t index, uint32_t rays, float* ao)
   const TriangleMesh& mesh = scene_.scene().objects[e.object].mesh;
   const uint32_t* tri = &mesh.indices[3 * size_t(e.triangle)];
   const std::vector<Vec3>& normals = normals_[e.object];
+  // A dynamic object's patches are cut from its rest mesh; their points move with it (the element
+  // itself, normal included, is already placed by its owner).
+  const Transform* placed = scene_.transform(e.object);
+  const uint64_t element_key = key(index);
   double sum[3] = {0, 0, 0}, sum2[3] = {0, 0, 0}, ao_sum = 0;
   uint32_t traced = 0;
   for (uint32_t j = 0; j < rays; ++j) {
     // A uniform point of the sub-triangle (the square-root warp), then its parent barycentrics.
-    const Vec2 up = sampler_->get_2d(index, j, Dim::PixelFilter);
+    const Vec2 up = sampler_->get_2d(element_key, j, Dim::PixelFilter);
     const float su = std::sqrt(up.x);
     const float w1 = su * (1 - up.y), w2 = su * up.y, w0 = 1 - w1 - w2;
     const Vec2 b = e.corner[0] * w0 + e.corner[1] * w1 + e.corner[2] * w2;
     const float b0 = 1 - b.x - b.y;
-    const Vec3 p = mesh.positions[tri[0]] * b0 + mesh.positions[tri[1]] * b.x + mesh.positions[tri[2]] * b.y;
+    Vec3 p = mesh.positions[tri[0]] * b0 + mesh.positions[tri[1]] * b.x + mesh.positions[tri[2]] * b.y;
+    if (placed) p = placed->point(p);
     Vec3 ns = e.geometric_normal;
     if (!normals.empty()) {
-      const Vec3 n = normals[tri[0]] * b0 + normals[tri[1]] * b.x + normals[tri[2]] * b.y;
+      Vec3 n = normals[tri[0]] * b0 + normals[tri[1]] * b.x + normals[tri[2]] * b.y;
+      if (placed) n = placed->normal(n);
       const float len = length(n);
       if (len > 0) ns = dot(n, e.geometric_normal) < 0 ? n / -len : n / len;
     }
-    const Vec3 dir = Frame(ns).to_world(cosine_hemisphere(sampler_->get_2d(index, j, Dim::Obscurance)));
+    const Vec3 dir = Frame(ns).to_world(cosine_hemisphere(sampler_->get_2d(element_key, j, Dim::Obscurance)));
     // Ray j of the patch, followed through mirrors and glass by the lobe choices of sample j.
-    const Rgb v = estimator_->ray_value(p, e.geometric_normal, dir, index, j, Dim::Obscurance, traced);
-    if (ao && ao_estimator_) ao_sum += ao_estimator_->ray_value(p, e.geometric_normal, dir, index, j, Dim::Obscurance, traced).r;
+    const Rgb v = estimator_->ray_value(p, e.geometric_normal, dir, element_key, j, Dim::Obscurance, traced);
+    if (ao && ao_estimator_)
+      ao_sum += ao_estimator_->ray_value(p, e.geometric_normal, dir, element_key, j, Dim::Obscurance, traced).r;
     for (int c = 0; c < 3; ++c) {
       sum[c] += v[c];
       sum2[c] += double(v[c]) * v[c];
@@ -102,7 +110,7 @@ void Baker::estimate_points(const uint32_t* indices, size_t count, ObscuranceEst
   if (adaptive_) {
     for (size_t k = 0; k < count; ++k) {
       const BakeElement& e = elements_.elements[indices[k]];
-      out[k] = adaptive_->estimate(e.origin, e.geometric_normal, e.normal, indices[k], Dim::Obscurance,
+      out[k] = adaptive_->estimate(e.origin, e.geometric_normal, e.normal, key(indices[k]), Dim::Obscurance,
                                    *bake_.target_error, bake_.max_rays);
     }
     return;
@@ -112,7 +120,7 @@ void Baker::estimate_points(const uint32_t* indices, size_t count, ObscuranceEst
   queries.clear();
   for (size_t k = 0; k < count; ++k) {
     const BakeElement& e = elements_.elements[indices[k]];
-    queries.push_back({e.origin, e.geometric_normal, e.normal, indices[k]});
+    queries.push_back({e.origin, e.geometric_normal, e.normal, key(indices[k])});
   }
   estimator_->estimate_many(queries.data(), queries.size(), Dim::Obscurance, out, scratch);
 }
@@ -133,7 +141,7 @@ bool Baker::starts_inside(size_t index, uint32_t* rays) const {
   const Vec3 origin = offset_origin(e.origin, e.geometric_normal);
   uint32_t traced = 0;
   for (uint32_t j = 0; j < n; ++j) {
-    const Vec3 dir = frame.to_world(cosine_hemisphere(sampler_->get_2d(index, j, Dim::BsdfDirection)));
+    const Vec3 dir = frame.to_world(cosine_hemisphere(sampler_->get_2d(key(index), j, Dim::BsdfDirection)));
     if (!(dot(dir, e.geometric_normal) > 0)) continue;
     ++traced;
     Ray ray{origin, dir};
@@ -159,72 +167,95 @@ uint64_t Baker::bake_range(size_t first, size_t last, BakeValues& values, const 
                            bool* stopped) const {
   uint64_t rays = 0;
   *stopped = false;
-  // Vertices and texels with a fixed ray count are estimated a group at a time, their rays traced
-  // together (estimate_many: the same values as one at a time, except for a float ULP on tiny
-  // scenes; groups start at `first`, so a resumed bake forms the same groups).
-  const bool grouped = elements_.target != BakeTarget::Patch && !adaptive_;
-  const bool grouped_ao = grouped && bake_.ao && !ao_from_w_ && !ao_adaptive_;
-  constexpr size_t kGroup = 64;
-  ObscuranceScratch scratch;
-  std::vector<ObscuranceQuery> queries;
-  std::vector<ObscuranceEstimate> w_group(kGroup), ao_group(kGroup);
-  std::vector<size_t> slot(kGroup);  // element i0 + k -> its query in the group
+  // Groups start at `first`, so a resumed bake forms the same groups.
+  GroupScratch scratch;
+  std::vector<uint32_t> group;
   for (size_t i0 = first; i0 < last; i0 += kGroup) {
     if (cancel && cancel->load(std::memory_order_relaxed)) {
       *stopped = true;
       return rays;
     }
-    const size_t i1 = std::min(last, i0 + kGroup);
-    if (grouped) {
-      queries.clear();
-      for (size_t i = i0; i < i1; ++i) {
-        const BakeElement& e = elements_.elements[i];
-        if (!e.usable) continue;
-        slot[i - i0] = queries.size();
-        queries.push_back({e.origin, e.geometric_normal, e.normal, i});
-      }
-      estimator_->estimate_many(queries.data(), queries.size(), Dim::Obscurance, w_group.data(), scratch);
-      if (grouped_ao) ao_estimator_->estimate_many(queries.data(), queries.size(), Dim::Obscurance, ao_group.data(), scratch);
-    }
-    for (size_t i = i0; i < i1; ++i) {
-      const BakeElement& e = elements_.elements[i];
-      if (!e.usable) {
-        values.obscurance[i] = Rgb(0.0f);
-        values.valid[i] = 0;
-        continue;
-      }
-      float* ao = bake_.ao ? &values.ao[i] : nullptr;
-      const ObscuranceEstimate w =
-          grouped ? w_group[slot[i - i0]]
-          : elements_.target == BakeTarget::Patch
-              ? estimate_patch(i, patch_rays_[i], ao)
-              : adaptive_->estimate(e.origin, e.geometric_normal, e.normal, i, Dim::Obscurance, *bake_.target_error,
-                                    bake_.max_rays);
-      values.obscurance[i] = w.w;
-      values.std_error[i] = w.standard_error();
-      values.rays[i] = w.traced;
-      if (bake_.ao && elements_.target != BakeTarget::Patch) {
-        if (ao_from_w_) {
-          values.ao[i] = w.w.r;
-        } else {
-          const ObscuranceEstimate a =
-              grouped_ao    ? ao_group[slot[i - i0]]
-              : ao_adaptive_ ? ao_adaptive_->estimate(e.origin, e.geometric_normal, e.normal, i, Dim::Obscurance,
-                                                      *bake_.target_error, bake_.max_rays)
-                             : ao_estimator_->estimate(e.origin, e.geometric_normal, e.normal, i, Dim::Obscurance);
-          values.ao[i] = a.w.r;
-          values.rays[i] += a.traced;
-        }
-      }
-      if (elements_.target == BakeTarget::Atlas) {
-        uint32_t probe = 0;
-        values.valid[i] = starts_inside(i, &probe) ? 0 : 1;
-        values.rays[i] += probe;
-      }
-      rays += values.rays[i];
-    }
+    group.clear();
+    for (size_t i = i0; i < std::min(last, i0 + kGroup); ++i) group.push_back(static_cast<uint32_t>(i));
+    rays += bake_group(group.data(), group.size(), values, scratch);
   }
   return rays;
+}
+
+uint64_t Baker::bake_indices(const uint32_t* indices, size_t count, BakeValues& values) const {
+  uint64_t rays = 0;
+  GroupScratch scratch;
+  for (size_t k = 0; k < count; k += kGroup) rays += bake_group(indices + k, std::min(kGroup, count - k), values, scratch);
+  return rays;
+}
+
+uint64_t Baker::bake_group(const uint32_t* indices, size_t count, BakeValues& values, GroupScratch& s) const {
+  uint64_t rays = 0;
+  // Vertices and texels with a fixed ray count are estimated a group at a time, their rays traced
+  // together (estimate_many: the same values as one at a time, except for a float ULP on tiny
+  // flat scenes).
+  const bool grouped = elements_.target != BakeTarget::Patch && !adaptive_;
+  const bool grouped_ao = grouped && bake_.ao && !ao_from_w_ && !ao_adaptive_;
+  s.w_group.resize(kGroup);
+  s.ao_group.resize(kGroup);
+  s.slot.resize(kGroup);  // k -> element indices[k]'s query in the group
+  if (grouped) {
+    s.queries.clear();
+    for (size_t k = 0; k < count; ++k) {
+      const BakeElement& e = elements_.elements[indices[k]];
+      if (!e.usable) continue;
+      s.slot[k] = s.queries.size();
+      s.queries.push_back({e.origin, e.geometric_normal, e.normal, key(indices[k])});
+    }
+    estimator_->estimate_many(s.queries.data(), s.queries.size(), Dim::Obscurance, s.w_group.data(), s.scratch);
+    if (grouped_ao)
+      ao_estimator_->estimate_many(s.queries.data(), s.queries.size(), Dim::Obscurance, s.ao_group.data(), s.scratch);
+  }
+  for (size_t k = 0; k < count; ++k) {
+    const size_t i = indices[k];
+    const BakeElement& e = elements_.elements[i];
+    if (!e.usable) {
+      values.obscurance[i] = Rgb(0.0f);
+      values.valid[i] = 0;
+      continue;
+    }
+    float* ao = bake_.ao ? &values.ao[i] : nullptr;
+    const ObscuranceEstimate w =
+        grouped ? s.w_group[s.slot[k]]
+        : elements_.target == BakeTarget::Patch
+            ? estimate_patch(i, patch_rays_[i], ao)
+            : adaptive_->estimate(e.origin, e.geometric_normal, e.normal, key(i), Dim::Obscurance, *bake_.target_error,
+                                  bake_.max_rays);
+    values.obscurance[i] = w.w;
+    values.std_error[i] = w.standard_error();
+    values.rays[i] = w.traced;
+    if (bake_.ao && elements_.target != BakeTarget::Patch) {
+      if (ao_from_w_) {
+        values.ao[i] = w.w.r;
+      } else {
+        const ObscuranceEstimate a =
+            grouped_ao    ? s.ao_group[s.slot[k]]
+            : ao_adaptive_ ? ao_adaptive_->estimate(e.origin, e.geometric_normal, e.normal, key(i), Dim::Obscurance,
+                                                    *bake_.target_error, bake_.max_rays)
+                           : ao_estimator_->estimate(e.origin, e.geometric_normal, e.normal, key(i), Dim::Obscurance);
+        values.ao[i] = a.w.r;
+        values.rays[i] += a.traced;
+      }
+    }
+    if (elements_.target == BakeTarget::Atlas) {
+      uint32_t probe = 0;
+      values.valid[i] = starts_inside(i, &probe) ? 0 : 1;
+      values.rays[i] += probe;
+    }
+    rays += values.rays[i];
+  }
+  return rays;
+}
+
+uint64_t Baker::key(size_t index) const {
+  if (keys_ == ElementKeys::kIndex) return index;
+  const uint32_t object = elements_.elements[index].object;
+  return (uint64_t{object} << 32) | uint64_t(index - elements_.first_of_object[object]);
 }
 
 }  // namespace obscura

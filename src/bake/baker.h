@@ -35,11 +35,19 @@ struct BakeValues {
   size_t size() const { return obscurance.size(); }
 };
 
+// What seeds an element's sampler: its index in the bake (`obscura bake`), or (object, index within
+// the object), so that elements keep their seeds whatever else the scene or the bake holds
+// (bake/moving_object_bake.h).
+enum class ElementKeys { kIndex, kObjectLocal };
+
 class Baker {
  public:
   // `obscurance` and `render` give dmax, rho, colour bleeding, the ambient term, sampler and seed.
+  // Elements of the ray scene's dynamic objects must already be placed (world positions and
+  // normals); patches of such objects take their points from the rest mesh moved by the
+  // object's transform.
   Baker(const RayScene& scene, const BakeElements& elements, const BakeSettings& bake,
-        const ObscuranceSettings& obscurance, const RenderSettings& render);
+        const ObscuranceSettings& obscurance, const RenderSettings& render, ElementKeys keys = ElementKeys::kIndex);
   ~Baker();
 
   size_t element_count() const { return elements_.elements.size(); }
@@ -56,6 +64,12 @@ class Baker {
   // returns with `*stopped` set when `cancel` becomes true.
   uint64_t bake_range(size_t first, size_t last, BakeValues& values, const std::atomic<bool>* cancel,
                       bool* stopped) const;
+  // The same for the elements `indices[0 .. count)`, in groups of kGroup taken in list order:
+  // each element's values are those bake_range gives it (bit for bit where the ray scene traces
+  // streams ray by ray: every scene with dynamic objects, all but tiny flat ones). Thread-safe
+  // for disjoint lists.
+  uint64_t bake_indices(const uint32_t* indices, size_t count, BakeValues& values) const;
+  static constexpr size_t kGroup = 64;
 
   // Vertex and texel targets: W at elements `indices[0 .. count)` from their one point each (the
   // values bake_range gives them), their rays traced as one stream.
@@ -69,8 +83,19 @@ class Baker {
   // W over patch `index` from `rays` origins spread over it; `ao` (when not null) receives the
   // ambient occlusion of the same rays.
   ObscuranceEstimate estimate_patch(size_t index, uint32_t rays, float* ao) const;
+  // What one group of bake_range or bake_indices reuses.
+  struct GroupScratch {
+    ObscuranceScratch scratch;
+    std::vector<ObscuranceQuery> queries;
+    std::vector<ObscuranceEstimate> w_group, ao_group;
+    std::vector<size_t> slot;
+  };
+  uint64_t bake_group(const uint32_t* indices, size_t count, BakeValues& values, GroupScratch& scratch) const;
+  // The sampler key of element `index` (keys_).
+  uint64_t key(size_t index) const;
 
   const RayScene& scene_;
+  ElementKeys keys_;
   const BakeElements& elements_;
   BakeSettings bake_;
   float dmax_;

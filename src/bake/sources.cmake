@@ -10,6 +10,7 @@ list(APPEND OBSCURA_SOURCES
   src/bake/bake_scene.cpp
   src/bake/bake_settings.cpp
   src/bake/bake_summary.cpp
+  src/bake/element_grid.cpp
   src/bake/baked_mesh.cpp
   src/bake/baker.cpp
   src/bake/export_csv.cpp
@@ -18,5 +19,6 @@ list(APPEND OBSCURA_SOURCES
   src/bake/lightmap_atlas.cpp
   src/bake/lightmap_fill.cpp
   src/bake/lightmap_image.cpp
+  src/bake/moving_object_bake.cpp
   src/bake/sparse_atlas_bake.cpp
 )

@@ -110,11 +110,14 @@ TEST(Instancing, IdentityInstancesAnswerAsTheFlatScene) {
   const RayScene flat(device, scene);
   const RayScene one(device, scene, {{tall}});
   const RayScene two(device, scene, {{tall, short_block}});
+  const RayScene per_object(device, scene, {{tall}, StaticLayout::kPerObject});
   EXPECT_FALSE(flat.has_dynamic_objects());
   EXPECT_TRUE(one.is_dynamic(tall) && !one.is_dynamic(short_block));
   const std::vector<Ray> rays = random_rays(scene.bounds(), 50000, 1);
   expect_same(compare(one, flat, rays, tall), 500);
   expect_same(compare(two, flat, rays, tall), 500);
+  expect_same(compare(per_object, flat, rays, tall), 500);
+  expect_bounds_equal(per_object.bounds(), flat.bounds());
   expect_bounds_equal(one.bounds(), flat.bounds());
 }
 
