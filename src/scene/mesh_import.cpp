@@ -23,6 +23,7 @@
 #include "core/error.h"
 #include "core/file_extension.h"
 #include "image/tone_map.h"
+#include "scene/mesh_animation.h"
 #include "scene/mesh_file_checks.h"
 #include "scene/percent_decoded.h"
 #include "scene/ply_reader.h"
@@ -75,26 +76,31 @@ bool is_blank(const std::string& path) {
   return true;
 }
 
-// Emission strength per glTF material (KHR_materials_emissive_strength, which assimp 5.2 does not
-// read), in the file's material order; 1 where absent. Empty for other formats or unreadable JSON
-// (assimp reports those problems itself).
-std::vector<float> gltf_emissive_strengths(const std::string& path) {
+// The JSON of a glTF file (.gltf, or a .glb's JSON chunk), for what assimp 5.2 does not read; null
+// for other formats or unreadable JSON (assimp reports those problems itself).
+nlohmann::json gltf_json(const std::string& path) {
   const std::string ext = lower_extension(path);
-  if (ext != ".gltf" && ext != ".glb") return {};
+  if (ext != ".gltf" && ext != ".glb") return nullptr;
   std::ifstream in(path, std::ios::binary);
   std::string text;
   if (ext == ".glb") {  // 12-byte header, then the JSON chunk: length, type "JSON", data
     uint32_t header[5] = {};
     if (!in.read(reinterpret_cast<char*>(header), sizeof header) || header[0] != 0x46546C67u ||
         header[4] != 0x4E4F534Au || header[3] > header[2])
-      return {};
+      return nullptr;
     text.resize(header[3]);
-    if (!in.read(text.data(), static_cast<std::streamsize>(text.size()))) return {};
+    if (!in.read(text.data(), static_cast<std::streamsize>(text.size()))) return nullptr;
   } else {
     text.assign(std::istreambuf_iterator<char>(in), {});
   }
-  const nlohmann::json doc = nlohmann::json::parse(text, nullptr, false);
-  if (doc.is_discarded() || !doc.is_object() || !doc.contains("materials") || !doc["materials"].is_array()) return {};
+  nlohmann::json doc = nlohmann::json::parse(text, nullptr, false);
+  return doc.is_discarded() ? nlohmann::json(nullptr) : doc;
+}
+
+// Emission strength per glTF material (KHR_materials_emissive_strength, which assimp 5.2 does not
+// read), in the file's material order; 1 where absent. Empty without glTF materials.
+std::vector<float> gltf_emissive_strengths(const nlohmann::json& doc) {
+  if (!doc.is_object() || !doc.contains("materials") || !doc["materials"].is_array()) return {};
   std::vector<float> strengths;
   for (const auto& m : doc["materials"]) {
     float strength = 1;
@@ -362,7 +368,13 @@ size_t import_mesh_file(const std::string& path, const MeshImportOptions& option
   // Objects and materials are built aside and appended at the end, so a throw leaves them unchanged
   // in `scene` (only warnings found on the way are kept).
   TextureLoader textures(*ai, path, scene.warnings);
-  const std::vector<float> emissive_strengths = gltf_emissive_strengths(path);
+  const nlohmann::json gltf = gltf_json(path);
+  const std::vector<float> emissive_strengths = gltf_emissive_strengths(gltf);
+  // Node animations: the file's hierarchy as animation nodes, at the scene's frame rate.
+  const double fps = scene.animation ? scene.animation->fps : kDefaultFramesPerSecond;
+  const std::optional<ImportedAnimation> motion = import_node_animation(
+      *ai, gltf, path, options.transform, scene.animation ? scene.animation->nodes.size() : 0, fps, scene.warnings);
+  std::vector<std::optional<size_t>> object_nodes;
   std::vector<Material> materials;
   std::vector<std::optional<uint32_t>> material_of(ai->mNumMaterials);
   std::optional<uint32_t> fallback_material;
@@ -409,13 +421,27 @@ size_t import_mesh_file(const std::string& path, const MeshImportOptions& option
       object.mesh.apply(world);
       object.material = material_index(m.mMaterialIndex);
       objects.push_back(std::move(object));
+      object_nodes.push_back(motion ? std::optional<size_t>(motion->node_index.at(node)) : std::nullopt);
     }
   }
   if (non_triangles > 0) scene.warnings.add("point and line primitives skipped", first_non_triangle, non_triangles);
   if (objects.empty()) throw InputError(path, "", "no triangles in file");
 
   for (Material& m : materials) scene.materials.push_back(std::move(m));
+  const size_t first_object = scene.objects.size();
   for (SceneObject& o : objects) scene.objects.push_back(std::move(o));
+  if (motion) {
+    if (!scene.animation) {  // a bare mesh file: its clip's length at the default rate
+      Animation a;
+      a.fps = fps;
+      a.last_frame = std::max(1, static_cast<int>(std::ceil(motion->seconds * fps - 1e-9)));
+      scene.animation = std::move(a);
+    }
+    Animation& a = *scene.animation;
+    for (const AnimationNode& n : motion->nodes) a.nodes.push_back(n);
+    a.object_node.resize(scene.objects.size());
+    for (size_t i = 0; i < object_nodes.size(); ++i) a.object_node[first_object + i] = object_nodes[i];
+  }
   return objects.size();
 }
 

@@ -1,5 +1,5 @@
 list(APPEND OBSCURA_SOURCES)
-list(APPEND OBSCURA_SOURCES src/scene/mesh_import.cpp src/scene/mesh_file_checks.cpp src/scene/ply_reader.cpp
+list(APPEND OBSCURA_SOURCES src/scene/mesh_import.cpp src/scene/mesh_animation.cpp src/scene/mesh_file_checks.cpp src/scene/ply_reader.cpp
   src/scene/percent_decoded.cpp)
 list(APPEND OBSCURA_SOURCES
   src/scene/animation.cpp

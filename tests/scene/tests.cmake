@@ -1,4 +1,5 @@
-obscura_test(mesh_import_tests scene/mesh_import_test.cpp scene/ply_reader_test.cpp scene/mesh_file_limits_test.cpp)
+obscura_test(mesh_import_tests scene/mesh_import_test.cpp scene/ply_reader_test.cpp scene/mesh_file_limits_test.cpp
+  scene/gltf_animation_test.cpp)
 # The lying-file tests read the fuzzing finding they replay from fuzz/regressions.
 target_compile_definitions(mesh_import_tests PRIVATE OBSCURA_FUZZ_DIR="${PROJECT_SOURCE_DIR}/fuzz")
 obscura_test(scene_json_tests scene/scene_json_test.cpp scene/builtin_scenes_test.cpp scene/animation_test.cpp)
