@@ -3,6 +3,7 @@ list(APPEND OBSCURA_SOURCES src/scene/mesh_import.cpp src/scene/mesh_animation.c
   src/scene/percent_decoded.cpp)
 list(APPEND OBSCURA_SOURCES
   src/scene/animation.cpp
+  src/scene/animation_json.cpp
   src/scene/auto_camera.cpp
   src/scene/builtin_scenes.cpp
   src/scene/demo_scenes.cpp
