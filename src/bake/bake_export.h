@@ -9,6 +9,7 @@
 
 #include "bake/bake_elements.h"
 #include "bake/baker.h"
+#include "core/transform.h"
 #include "image/image.h"
 #include "image/image_io.h"
 #include "scene/scene.h"
@@ -65,12 +66,34 @@ struct GlbLightmap {
 // its occlusion_value() map. `what` names the output in error messages.
 GlbLightmap glb_lightmap(const Image& lightmap, const BakeNormalisation& normalisation, const std::string& what);
 
+// An animation for write_bake_glb: the meshes are given at the first frame; per later frame, how
+// each mesh moved from there (rigid motion and scale: glTF animates translation, rotation and
+// scale) and the raw W of the vertices whose W differs from the first frame's.
+struct GlbMeshFrame {
+  Transform motion;                // first frame's place -> this frame's
+  std::vector<uint32_t> vertices;  // ascending
+  std::vector<Rgb> obscurance;     // raw W of those vertices at this frame
+};
+struct GlbAnimation {
+  double fps = 24;
+  // frames[k][m]: mesh m (of the non-empty meshes, in order) at frame first + k + 1.
+  std::vector<std::vector<GlbMeshFrame>> frames;
+};
+
 // glTF 2.0 binary: one mesh per object with the scene's materials (base colour factor and
 // texture, alpha mode and cutoff, double-sidedness, emission), COLOR_0 = normalised W (vertex
 // and patch targets) or TEXCOORD_1 + the lightmap as the material's occlusionTexture (R channel)
 // with the normalised RGB lightmap beside it (extras.obscura_lightmap). The root's
 // extras.obscura says how W was normalised, with Rave and IA.
+//
+// With `animation`, the file also plays the bake's frames: each mesh with colour changes has one
+// morph target per later frame whose COLOR_0 holds the change of the normalised W (a sparse
+// accessor: only the vertices that changed), and one animation drives the targets' weights
+// (STEP: frame k shows target k alone) and the moving meshes' nodes (LINEAR translation,
+// rotation, scale sampled at every frame). Throws InputError when a motion has shear, which glTF
+// cannot animate.
 void write_bake_glb(const std::string& path, const Scene& scene, const std::vector<BakedMesh>& meshes,
-                    const GlbLightmap* lightmap, const BakeNormalisation& normalisation);
+                    const GlbLightmap* lightmap, const BakeNormalisation& normalisation,
+                    const GlbAnimation* animation = nullptr);
 
 }  // namespace obscura

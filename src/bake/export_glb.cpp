@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -31,8 +32,10 @@ class GlbBuilder {
     views_.push_back(view);
     return static_cast<int>(views_.size() - 1);
   }
-  int add_accessor(const std::vector<float>& data, int components, const char* type, bool bounds) {
-    const int view = add_view(data.data(), data.size() * sizeof(float), kArrayBuffer);
+  // `target` 0 for data no vertex shader reads (animation keys, sparse parts).
+  int add_accessor(const std::vector<float>& data, int components, const char* type, bool bounds,
+                   int target = kArrayBuffer) {
+    const int view = add_view(data.data(), data.size() * sizeof(float), target);
     nlohmann::json a = {{"bufferView", view}, {"componentType", kFloat}, {"count", data.size() / components},
                         {"type", type}};
     if (bounds) {  // POSITION needs min and max
@@ -43,6 +46,21 @@ class GlbBuilder {
       }
       a["min"] = lo;
       a["max"] = hi;
+    }
+    accessors_.push_back(a);
+    return static_cast<int>(accessors_.size() - 1);
+  }
+  // `count` elements of `components` floats, zero but at `indices` (ascending), which hold
+  // `values`: glTF's sparse accessor, without a base view (zeros) and without parts when empty.
+  int add_sparse_accessor(size_t count, const std::vector<uint32_t>& indices, const std::vector<float>& values,
+                          const char* type) {
+    nlohmann::json a = {{"componentType", kFloat}, {"count", count}, {"type", type}};
+    if (!indices.empty()) {
+      const int index_view = add_view(indices.data(), indices.size() * sizeof(uint32_t), 0);
+      const int value_view = add_view(values.data(), values.size() * sizeof(float), 0);
+      a["sparse"] = {{"count", indices.size()},
+                     {"indices", {{"bufferView", index_view}, {"componentType", kUnsignedInt}}},
+                     {"values", {{"bufferView", value_view}}}};
     }
     accessors_.push_back(a);
     return static_cast<int>(accessors_.size() - 1);
@@ -132,10 +150,63 @@ std::string rgb_text(Rgb c) {
   return text;
 }
 
+// glTF's node channels: translation, rotation (x, y, z, w), scale of an affine transform without
+// shear. Throws InputError for shear or a singular transform.
+struct Trs {
+  Vec3 translation;
+  std::array<float, 4> rotation{0, 0, 0, 1};
+  Vec3 scale{1, 1, 1};
+};
+
+Trs decompose(const Transform& m) {
+  Trs out;
+  out.translation = {m.at(0, 3), m.at(1, 3), m.at(2, 3)};
+  Vec3 c[3];
+  for (int j = 0; j < 3; ++j) c[j] = {m.at(0, j), m.at(1, j), m.at(2, j)};
+  float s[3];
+  for (int j = 0; j < 3; ++j) {
+    s[j] = length(c[j]);
+    if (!(s[j] > 0) || !std::isfinite(s[j])) throw InputError("", "", "a moving object's transform is singular");
+    c[j] = c[j] / s[j];
+  }
+  if (dot(c[0], cross(c[1], c[2])) < 0) s[0] = -s[0], c[0] = -c[0];  // a mirror: negative scale
+  constexpr float kShear = 1e-4f;
+  if (std::abs(dot(c[0], c[1])) > kShear || std::abs(dot(c[0], c[2])) > kShear || std::abs(dot(c[1], c[2])) > kShear)
+    throw InputError("", "", "a moving object's transform has shear, which glTF animations cannot express");
+  out.scale = {s[0], s[1], s[2]};
+  // Rotation matrix (columns c) to a unit quaternion, from its largest diagonal term for accuracy.
+  const double r00 = c[0].x, r11 = c[1].y, r22 = c[2].z, trace = r00 + r11 + r22;
+  double q[4];  // x, y, z, w
+  if (trace > 0) {
+    const double k = 0.5 / std::sqrt(trace + 1.0);
+    q[3] = 0.25 / k, q[0] = (c[1].z - c[2].y) * k, q[1] = (c[2].x - c[0].z) * k, q[2] = (c[0].y - c[1].x) * k;
+  } else if (r00 > r11 && r00 > r22) {
+    const double k = 2.0 * std::sqrt(1.0 + r00 - r11 - r22);
+    q[3] = (c[1].z - c[2].y) / k, q[0] = 0.25 * k, q[1] = (c[1].x + c[0].y) / k, q[2] = (c[2].x + c[0].z) / k;
+  } else if (r11 > r22) {
+    const double k = 2.0 * std::sqrt(1.0 + r11 - r00 - r22);
+    q[3] = (c[2].x - c[0].z) / k, q[0] = (c[1].x + c[0].y) / k, q[1] = 0.25 * k, q[2] = (c[2].y + c[1].z) / k;
+  } else {
+    const double k = 2.0 * std::sqrt(1.0 + r22 - r00 - r11);
+    q[3] = (c[0].y - c[1].x) / k, q[0] = (c[2].x + c[0].z) / k, q[1] = (c[2].y + c[1].z) / k, q[2] = 0.25 * k;
+  }
+  const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  for (int i = 0; i < 4; ++i) out.rotation[i] = static_cast<float>(q[i] / n);
+  return out;
+}
+
+bool is_identity(const Transform& m) {
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 4; ++j)
+      if (m.at(i, j) != (i == j ? 1.0f : 0.0f)) return false;
+  return true;
+}
+
 }  // namespace
 
 void write_bake_glb(const std::string& path, const Scene& scene, const std::vector<BakedMesh>& meshes,
-                    const GlbLightmap* lightmap, const BakeNormalisation& normalisation) {
+                    const GlbLightmap* lightmap, const BakeNormalisation& normalisation,
+                    const GlbAnimation* animation) {
   GlbBuilder glb;
   nlohmann::json document = {{"asset", {{"version", "2.0"}, {"generator", "obscura bake"}}}, {"scene", 0}};
   nlohmann::json nodes = nlohmann::json::array(), gltf_meshes = nlohmann::json::array();
@@ -198,6 +269,11 @@ void write_bake_glb(const std::string& path, const Scene& scene, const std::vect
   }
   if (materials.empty()) materials.push_back({{"name", "default"}});
 
+  std::vector<size_t> weight_channels;  // nodes whose mesh has per-frame targets
+  if (animation)
+    for (const auto& frame : animation->frames)
+      if (frame.size() != size_t(std::count_if(meshes.begin(), meshes.end(), [](const BakedMesh& m) { return !m.indices.empty(); })))
+        throw InputError(path, "", "an animation frame does not have one entry per exported mesh");
   for (const BakedMesh& m : meshes) {
     if (m.indices.empty()) continue;
     std::vector<float> buffer;
@@ -250,10 +326,88 @@ void write_bake_glb(const std::string& path, const Scene& scene, const std::vect
       attributes["TEXCOORD_1"] = glb.add_accessor(buffer, 2, "VEC2", false);
     }
     const int indices = glb.add_indices(m.indices);
-    gltf_meshes.push_back({{"name", m.name},
-                           {"primitives", {{{"attributes", attributes}, {"indices", indices}, {"material", material},
-                                            {"mode", 4}}}}});
+    nlohmann::json primitive = {{"attributes", attributes}, {"indices", indices}, {"material", material}, {"mode", 4}};
+    nlohmann::json mesh = {{"name", m.name}};
+    const size_t slot = nodes.size();  // this mesh's index among the non-empty ones
+    if (animation && !m.obscurance.empty()) {
+      bool changes = false;
+      for (const auto& frame : animation->frames) changes = changes || !frame.at(slot).vertices.empty();
+      if (changes) {
+        // One target per later frame: the change of the normalised W, at the vertices that changed.
+        nlohmann::json targets = nlohmann::json::array(), names = nlohmann::json::array();
+        for (size_t k = 0; k < animation->frames.size(); ++k) {
+          const GlbMeshFrame& f = animation->frames[k].at(slot);
+          std::vector<uint32_t> changed;
+          std::vector<float> deltas;
+          for (size_t i = 0; i < f.vertices.size(); ++i) {
+            const uint32_t v = f.vertices[i];
+            if (v >= m.obscurance.size()) throw InputError(path, "", "an animation frame names a vertex the mesh lacks");
+            const Rgb before = normalisation.normalised(m.obscurance[v]), after = normalisation.normalised(f.obscurance[i]);
+            if (before.r == after.r && before.g == after.g && before.b == after.b) continue;
+            changed.push_back(v);
+            deltas.insert(deltas.end(), {after.r - before.r, after.g - before.g, after.b - before.b});
+          }
+          targets.push_back({{"COLOR_0", glb.add_sparse_accessor(m.positions.size(), changed, deltas, "VEC3")}});
+          names.push_back("frame " + std::to_string(k + 1));
+        }
+        primitive["targets"] = targets;
+        mesh["weights"] = std::vector<float>(animation->frames.size(), 0.0f);
+        mesh["extras"] = {{"targetNames", names}};
+        weight_channels.push_back(slot);
+      }
+    }
+    mesh["primitives"] = nlohmann::json::array({primitive});
+    gltf_meshes.push_back(mesh);
     nodes.push_back({{"name", m.name}, {"mesh", gltf_meshes.size() - 1}});
+  }
+  if (animation && !animation->frames.empty()) {
+    // Key times: the first frame at 0 s, then one per frame.
+    const size_t keys = animation->frames.size() + 1;
+    std::vector<float> times(keys);
+    for (size_t k = 0; k < keys; ++k) times[k] = static_cast<float>(k / animation->fps);
+    const int input = glb.add_accessor(times, 1, "SCALAR", true, 0);
+    nlohmann::json samplers = nlohmann::json::array(), channels = nlohmann::json::array();
+    const auto add_channel = [&](size_t node, const char* target, const std::vector<float>& output, int components,
+                                 const char* type, const char* interpolation) {
+      samplers.push_back({{"input", input},
+                          {"output", glb.add_accessor(output, components, type, false, 0)},
+                          {"interpolation", interpolation}});
+      channels.push_back({{"sampler", samplers.size() - 1}, {"target", {{"node", node}, {"path", target}}}});
+    };
+    for (size_t node : weight_channels) {
+      // STEP: at frame k (k >= 1) target k - 1 alone has weight 1; at the first frame none.
+      const size_t targets = animation->frames.size();
+      std::vector<float> weights(keys * targets, 0.0f);
+      for (size_t k = 1; k < keys; ++k) weights[k * targets + (k - 1)] = 1.0f;
+      add_channel(node, "weights", weights, 1, "SCALAR", "STEP");
+    }
+    for (size_t node = 0; node < nodes.size(); ++node) {
+      bool moves = false;
+      for (const auto& frame : animation->frames) moves = moves || !is_identity(frame.at(node).motion);
+      if (!moves) continue;
+      std::vector<float> translation = {0, 0, 0}, rotation = {0, 0, 0, 1}, scale = {1, 1, 1};
+      for (const auto& frame : animation->frames) {
+        Trs trs;
+        try {
+          trs = decompose(frame.at(node).motion);
+        } catch (const InputError& e) {
+          throw InputError(path, "", std::string(e.what()) + " (object " + nodes[node]["name"].get<std::string>() + ")");
+        }
+        // Neighbouring keys on the same side of the quaternion sphere, so LINEAR takes the short way.
+        const float* last = &rotation[rotation.size() - 4];
+        float d = 0;
+        for (int i = 0; i < 4; ++i) d += last[i] * trs.rotation[i];
+        if (d < 0) for (float& q : trs.rotation) q = -q;
+        translation.insert(translation.end(), {trs.translation.x, trs.translation.y, trs.translation.z});
+        rotation.insert(rotation.end(), trs.rotation.begin(), trs.rotation.end());
+        scale.insert(scale.end(), {trs.scale.x, trs.scale.y, trs.scale.z});
+      }
+      add_channel(node, "translation", translation, 3, "VEC3", "LINEAR");
+      add_channel(node, "rotation", rotation, 4, "VEC4", "LINEAR");
+      add_channel(node, "scale", scale, 3, "VEC3", "LINEAR");
+    }
+    if (!channels.empty())
+      document["animations"] = {{{"name", "obscura bake"}, {"samplers", samplers}, {"channels", channels}}};
   }
   nlohmann::json scene_nodes = nlohmann::json::array();
   for (size_t i = 0; i < nodes.size(); ++i) scene_nodes.push_back(i);

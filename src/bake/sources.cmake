@@ -1,4 +1,5 @@
 list(APPEND OBSCURA_SOURCES
+  src/bake/animation_bake.cpp
   src/bake/atlas_charts.cpp
   src/bake/atlas_packing.cpp
   src/bake/atlas_raster.cpp

@@ -18,6 +18,7 @@
 #include "cli/ffmpeg_video.h"
 #include "cli/format.h"
 #include "cli/frame_pattern.h"
+#include "cli/frame_range.h"
 #include "cli/progress_bar.h"
 #include "cli/render_options.h"
 #include "cli/scene_setup.h"
@@ -41,44 +42,6 @@ struct AnimateOptions {
 };
 
 constexpr const char* kDefaultOutput = "animation.mp4";
-
-struct FrameRange {
-  int first = 0, last = 0;
-  int count() const { return last - first + 1; }
-};
-
-int parse_frame(const std::string& text, const std::string& whole) {
-  size_t used = 0;
-  int value = 0;
-  try {
-    value = std::stoi(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size())
-    throw InputError("", "--frames", "'" + whole + "' is not a frame range (use A:B, A:, :B or N)");
-  return value;
-}
-
-FrameRange frame_range(const std::string& text, const Animation& animation) {
-  FrameRange range{animation.first_frame, animation.last_frame};
-  if (!text.empty()) {
-    const size_t colon = text.find(':');
-    if (colon == std::string::npos) {
-      range.first = range.last = parse_frame(text, text);
-    } else {
-      if (colon > 0) range.first = parse_frame(text.substr(0, colon), text);
-      if (colon + 1 < text.size()) range.last = parse_frame(text.substr(colon + 1), text);
-    }
-  }
-  const std::string animation_range =
-      "the animation's frames are " + std::to_string(animation.first_frame) + ".." + std::to_string(animation.last_frame);
-  if (range.first > range.last)
-    throw InputError("", "--frames", "'" + text + "' is empty: its first frame is after its last");
-  if (!animation.contains(range.first) || !animation.contains(range.last))
-    throw InputError("", "--frames", "'" + text + "' is outside the animation: " + animation_range);
-  return range;
-}
 
 // What a frame's image depends on beyond the scene at that frame: the settings, the tone map
 // and AOV of PNG outputs, the camera and the lights (bake_fingerprint counts lights only where
@@ -154,7 +117,7 @@ int run_animate(const AnimateOptions& o) {
                      "with obscura render");
   o.render.apply(loaded);
   const Animation& animation = *loaded.scene.animation;
-  const FrameRange range = frame_range(o.frames, animation);
+  const FrameRange range = parse_frame_range(o.frames, animation);
 
   // Outputs: numbered images, and videos made from the PNG frames (the first PNG pattern given,
   // or frames kept beside the video, VIDEO_frames/frame_####.png, so a restart skips them too).

@@ -8,6 +8,8 @@
 #include "accel/embree_device.h"
 #include "accel/ray_scene.h"
 #include "bake/bake_exporters.h"
+#include "cli/bake_animation.h"
+#include "scene/scene_at_frame.h"
 #include "bake/bake_preview.h"
 #include "bake/bake_scene.h"
 #include "bake/bake_summary.h"
@@ -29,6 +31,8 @@ namespace {
 struct BakeOptions {
   std::string scene;
   std::optional<int> frame;
+  bool animate = false;
+  std::string frames;
   std::string target = bake_target_name(BakeSettings{}.target);
   std::vector<std::string> outputs;
   uint32_t rays = BakeSettings{}.rays;
@@ -143,7 +147,15 @@ void print_summary(const BakeResult& r, const BakeSettings& bake, double build_s
 }
 
 int run_bake_command(const BakeOptions& o) {
-  LoadedScene loaded = load_for_command(o.scene, o.frame);
+  // An animated scene's frames bake through the moving-object bake (bake_animation.h), --frame N
+  // too, so that it equals frame N of --animate; atlases bake the posed scene like a still.
+  LoadedScene loaded = load_for_command(o.scene);
+  const bool animated = o.animate || (o.frame && loaded.scene.animation &&
+                                      parse_bake_target(o.target, "--target") != BakeTarget::Atlas);
+  if (o.frame && !animated) {
+    loaded.scene = scene_at_frame(loaded.scene, *o.frame);
+    if (loaded.scene.camera) loaded.camera = *loaded.scene.camera;
+  }
   BakeRequest request;
   request.obscurance = loaded.obscurance;
   request.render = loaded.render;
@@ -157,6 +169,23 @@ int run_bake_command(const BakeOptions& o) {
   resolve_bake_defaults(loaded.scene, request.bake);
   validate(request.bake);
   const BakeSettings& bake = request.bake;
+  if (animated) {
+    if (!o.checkpoint.empty())
+      throw InputError("", "--checkpoint", "an animated bake has no checkpoint (each frame after the first takes a "
+                                           "fraction of a bake; rerun it, or bake frames apart with --frame N)");
+    if (o.outputs.empty() && o.preview.empty() && o.stats_json.empty())
+      throw InputError("", "-o", "nothing to write: give an output (-o frames/bake_####.csv, _####.ply, bake.glb, .json)");
+    if (o.png_depth != 8 && o.png_depth != 16) throw InputError("", "--png-depth", "must be 8 or 16");
+    AnimatedBakeOptions a;
+    a.outputs = o.outputs;
+    a.preview = o.preview;
+    a.stats_json = o.stats_json;
+    a.frames = o.frames;
+    a.single_frame = o.animate ? std::nullopt : o.frame;
+    a.progress = o.progress;
+    return run_animated_bake(loaded, request, a);
+  }
+  if (!o.frames.empty()) throw InputError("", "--frames", "is for --animate");
   check_outputs(o, bake.target);
   if (o.resume && o.checkpoint.empty()) throw InputError("", "--resume", "needs --checkpoint FILE");
   if (!(o.checkpoint_interval >= 0)) throw InputError("", "--checkpoint-interval", "must be a number of seconds >= 0");
@@ -220,7 +249,13 @@ Command add_bake_command(CLI::App& app) {
   CLI::App* c = app.add_subcommand("bake", "Bake obscurance maps: per vertex, per patch or into a lightmap atlas");
   c->add_option("scene", o->scene, "Scene: builtin:NAME, a .json scene, or a mesh file (.obj .ply .gltf .glb)")
       ->required();
-  add_frame_option(*c, o->frame);
+  CLI::Option* frame = add_frame_option(*c, o->frame);
+  CLI::Option* animate = c->add_flag(
+      "--animate", o->animate,
+      "Bake every frame of the scene's animation, updating only what the moving objects affect (vertex, patch)");
+  c->add_option("--frames", o->frames, "With --animate: the frames, A:B (inclusive), A:, :B or N (default: all)")
+      ->needs(animate);
+  animate->excludes(frame);
   c->add_option("--target", o->target, "The elements that get a value (default " + o->target + ")")
       ->check(CLI::IsMember(bake_target_names()));
   c->add_option("-o,--output", o->outputs, "Output(s) by extension: " + output_formats_help());

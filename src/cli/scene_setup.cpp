@@ -21,14 +21,15 @@ LoadedScene load_for_command(const std::string& path, std::optional<int> frame) 
   // The blocks' ranges, with the very checks the options get, naming the file and key.
   validate(loaded.render, SettingOrigin{file, "/render"});
   validate(loaded.obscurance, SettingOrigin{file, "/obscurance"});
-  loaded.camera = loaded.scene.camera ? *loaded.scene.camera : frame_bounds(loaded.scene.bounds());
+  // Framed on the bounds every frame shares, so an animation's auto camera does not follow the motion.
+  loaded.camera = loaded.scene.camera ? *loaded.scene.camera : frame_bounds(loaded.scene.shared_bounds());
   print_warnings(loaded.scene);
   print_warnings(doubtful_settings(loaded.obscurance, SettingOrigin{file, "/obscurance"}));
   return loaded;
 }
 
-void add_frame_option(CLI::App& command, std::optional<int>& frame) {
-  add_number(command, "--frame", frame, "The scene at this frame of its animation (see `obscura info` for the range)");
+CLI::Option* add_frame_option(CLI::App& command, std::optional<int>& frame) {
+  return add_number(command, "--frame", frame, "The scene at this frame of its animation (see `obscura info` for the range)");
 }
 
 void print_warnings(const std::vector<std::string>& lines) {

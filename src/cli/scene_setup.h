@@ -25,7 +25,7 @@ struct LoadedScene {
 LoadedScene load_for_command(const std::string& path, std::optional<int> frame = std::nullopt);
 
 // `--frame N` for the commands that take a scene at one frame (render, bake, probe, info).
-void add_frame_option(CLI::App& command, std::optional<int>& frame);
+CLI::Option* add_frame_option(CLI::App& command, std::optional<int>& frame);
 
 // One "obscura: warning:" line each on stderr.
 void print_warnings(const std::vector<std::string>& lines);

@@ -1,10 +1,12 @@
 set(OBSCURA_CLI_SOURCES
   src/cli/animate_command.cpp
+  src/cli/bake_animation.cpp
   src/cli/bake_command.cpp
   src/cli/diff_command.cpp
   src/cli/estimator_options.cpp
   src/cli/ffmpeg_video.cpp
   src/cli/frame_pattern.cpp
+  src/cli/frame_range.cpp
   src/cli/info_command.cpp
   src/cli/main.cpp
   src/cli/probe_command.cpp
