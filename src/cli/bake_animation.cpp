@@ -55,10 +55,7 @@ int run_animated_bake(const LoadedScene& loaded, const BakeRequest& request, con
   const Animation& animation = *scene.animation;
   const FrameRange range = o.single_frame ? FrameRange{*o.single_frame, *o.single_frame}
                                           : parse_frame_range(o.frames, animation);
-  if (o.single_frame && !animation.contains(*o.single_frame))
-    throw InputError("", "--frame", std::to_string(*o.single_frame) + " is outside the animation: its frames are " +
-                                        std::to_string(animation.first_frame) + ".." +
-                                        std::to_string(animation.last_frame));
+  if (o.single_frame) (void)scene_at_frame(scene, *o.single_frame);  // its error for a frame out of range
   const BakeSettings& bake = request.bake;
   if (bake.target == BakeTarget::Atlas)
     throw InputError("", "--target", "animated bakes are per vertex or per patch (an atlas is one lightmap per frame: "

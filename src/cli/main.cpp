@@ -56,8 +56,8 @@ int main(int argc, char** argv) {
   });
   std::map<std::string, cli::Command> commands = {
       {"render", cli::add_render_command(app)},
-      {"animate", cli::add_animate_command(app)},
       {"bake", cli::add_bake_command(app)},
+      {"animate", cli::add_animate_command(app)},
       {"probe", cli::add_probe_command(app)},
       {"diff", cli::add_diff_command(app)},
       {"info", cli::add_info_command(app)},
