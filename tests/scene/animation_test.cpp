@@ -286,6 +286,45 @@ TEST(AnimationJson, DuplicateObjectNamesAreAmbiguousForTracks) {
   EXPECT_NE(e.find("used by /objects/0 and /objects/1"), std::string::npos) << e;
 }
 
+// builtin:cornell-moving: the ball stays on the floor, clear of the blocks' boxes, and rolls
+// without slipping (its contact point does not move) at every frame.
+TEST(AnimationBuiltin, CornellBallRollsWithoutSlippingClearOfTheBlocks) {
+  const Scene s = load_scene("builtin:cornell-moving");
+  ASSERT_TRUE(s.animation && s.animation_bounds);
+  EXPECT_EQ(s.animation->first_frame, 0);
+  EXPECT_EQ(s.animation->last_frame, 72);
+  size_t ball = s.objects.size(), short_block = ball, tall_block = ball;
+  for (size_t i = 0; i < s.objects.size(); ++i) {
+    if (s.objects[i].name == "ball") ball = i;
+    if (s.objects[i].name == "short_block") short_block = i;
+    if (s.objects[i].name == "tall_block") tall_block = i;
+    EXPECT_EQ(s.animation->moves(i), s.objects[i].name == "ball") << s.objects[i].name;
+  }
+  ASSERT_LT(ball, s.objects.size());
+  const Animation& a = *s.animation;
+  const Vec3 rest_centre = s.objects[ball].mesh.bounds().center();
+  const float radius = s.objects[ball].mesh.bounds().diagonal().y / 2;
+  const double speed = length(a.object_motion(ball, 72).point(rest_centre) - rest_centre) / 72;  // per frame
+  EXPECT_GT(speed, 0.005);
+  for (int f = 0; f <= 72; ++f) {
+    const Transform motion = a.object_motion(ball, f);
+    const Vec3 centre = motion.point(rest_centre);
+    EXPECT_NEAR(centre.y, radius, 1e-5f) << f;
+    const Bounds3 b = scene_at_frame(s, f).objects[ball].mesh.bounds();
+    for (size_t block : {short_block, tall_block}) {
+      const Bounds3 o = s.objects[block].mesh.bounds();
+      const bool apart = b.hi.x < o.lo.x || b.lo.x > o.hi.x || b.hi.z < o.lo.z || b.lo.z > o.hi.z;
+      EXPECT_TRUE(apart) << "frame " << f << " meets " << s.objects[block].name;
+    }
+    // The material point touching the floor at frame f, a moment before and after.
+    const Vec3 contact_rest = motion.inverse().point(centre - Vec3(0, radius, 0));
+    const double h = 0.01;
+    const Vec3 v = (a.object_motion(ball, f + h).point(contact_rest) - a.object_motion(ball, f - h).point(contact_rest)) /
+                   float(2 * h);
+    if (f > 0 && f < 72) EXPECT_LT(length(v), 0.01 * speed) << "frame " << f;  // rolling, not sliding
+  }
+}
+
 TEST(AnimationJson, StaticSceneHasNoAnimation) {
   const Scene s = parse(R"({"version": 1, "objects": [{"box": {"min": [0,0,0], "max": [1,1,1]}}]})");
   EXPECT_FALSE(s.animation);
