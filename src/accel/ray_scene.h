@@ -37,8 +37,8 @@ struct AlphaCut {
 }  // namespace detail
 
 // Where the static objects go when some objects are dynamic: all in one BVH (instanced once), or
-// each in its own BVH and instance. On a room of four large grids the second traced 2.3-2.5x as
-// fast as the first and 1.3-1.4x as fast as the flat scene (bench/RESULTS.md, issue 12); with
+// each in its own BVH and instance. On a room of four large grids the second traced 2.0-2.6x as
+// fast as the first and 1.24-1.4x as fast as the flat scene (bench/RESULTS.md, issue 12); with
 // many small overlapping objects a top level over all of them may lose instead.
 enum class StaticLayout { kOneBvh, kPerObject };
 
