@@ -90,7 +90,7 @@ void expect_same_values(const BakeValues& a, const BakeValues& b) {
   }
   EXPECT_EQ(differing, 0u) << "of " << a.size() << " elements";
   ASSERT_EQ(a.ao.size(), b.ao.size());
-  EXPECT_EQ(std::memcmp(a.ao.data(), b.ao.data(), a.ao.size() * sizeof(float)), 0);
+  if (!a.ao.empty()) EXPECT_EQ(std::memcmp(a.ao.data(), b.ao.data(), a.ao.size() * sizeof(float)), 0);
 }
 
 // Brute force, from the mesh moved here: the elements whose ray origins lie within `reach` (plus
