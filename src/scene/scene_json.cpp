@@ -14,29 +14,19 @@
 #include "core/json_values.h"
 #include "geometry/primitives.h"
 #include "image/texture.h"
+#include "scene/animation_json.h"
+#include "scene/json_reader.h"
 #include "scene/mesh_import.h"
 
 namespace obscura {
 namespace {
 
 using nlohmann::json;
+using namespace json_reading;
 
 // ---------------------------------------------------------------------------------------------
 // Syntax: a SAX handler that builds the document, rejects duplicate keys and turns the parser's
 // byte offset into a line and column.
-
-std::string escape_pointer_token(const std::string& key) {
-  std::string out;
-  for (char c : key) {
-    if (c == '~') out += "~0";
-    else if (c == '/') out += "~1";
-    else out += c;
-  }
-  return out;
-}
-
-std::string child(const std::string& path, const std::string& key) { return path + "/" + escape_pointer_token(key); }
-std::string child(const std::string& path, size_t index) { return path + "/" + std::to_string(index); }
 
 std::string line_and_column(const std::string& text, size_t byte_position) {
   // nlohmann reports the 1-based count of bytes read, the last of which is the offending one.
@@ -134,15 +124,20 @@ json parse_document(const std::string& text, const std::string& file) {
 // ---------------------------------------------------------------------------------------------
 // Schema.
 
-class SceneReader {
+class SceneReader : private JsonReader {
  public:
   SceneReader(const std::string& file, std::filesystem::path base_dir, Scene& scene)
-      : file_(file), base_dir_(std::move(base_dir)), scene_(scene) {}
+      : JsonReader(file), base_dir_(std::move(base_dir)), scene_(scene) {}
 
   void read(const json& root) {
     if (!root.is_object()) fail("", "expected a JSON object at the top level, got " + std::string(root.type_name()));
     read_version(root);
-    check_known_keys(root, "", {"version", "camera", "materials", "objects", "lights", "render", "obscurance"}, file_);
+    check_known_keys(root, "",
+                     {"version", "camera", "materials", "objects", "lights", "animation", "render", "obscurance"}, file_);
+    // The frame rate and range first: mesh files with their own animations convert their times
+    // to frames with it.
+    const json* animation = find(root, "animation");
+    if (animation) read_animation_frames(*animation, "/animation", file_, scene_);
     if (const json* j = find(root, "materials")) read_materials(*j, "/materials");
     if (const json* j = find(root, "camera")) read_camera(*j, "/camera");
     if (const json* j = find(root, "objects")) {
@@ -153,6 +148,7 @@ class SceneReader {
       expect_array(*j, "/lights");
       for (size_t i = 0; i < j->size(); ++i) read_light((*j)[i], child("/lights", i));
     }
+    if (animation) read_animation_tracks(*animation, "/animation", file_, targets_, scene_);
     for (const char* block : {"render", "obscurance"}) {
       if (const json* j = find(root, block)) {
         expect_object(*j, std::string("/") + block);
@@ -166,89 +162,6 @@ class SceneReader {
   }
 
  private:
-  [[noreturn]] void fail(const std::string& path, const std::string& message) const {
-    throw InputError(file_, "key " + (path.empty() ? "/" : path), message);
-  }
-  static const json* find(const json& object, const char* key) {
-    const auto it = object.find(key);
-    return it == object.end() ? nullptr : &*it;
-  }
-  const json& require(const json& object, const std::string& path, const char* key) const {
-    const json* j = find(object, key);
-    if (!j) fail(child(path, key), std::string("missing required key '") + key + "'");
-    return *j;
-  }
-  void expect_object(const json& j, const std::string& path) const {
-    if (!j.is_object()) fail(path, "expected an object, got " + std::string(j.type_name()));
-  }
-  void expect_array(const json& j, const std::string& path) const {
-    if (!j.is_array()) fail(path, "expected an array, got " + std::string(j.type_name()));
-  }
-
-  double number(const json& j, const std::string& path) const {
-    if (!j.is_number()) fail(path, "expected a number, got " + std::string(j.type_name()));
-    const double v = j.get<double>();
-    if (!std::isfinite(v)) fail(path, "number must be finite");
-    return v;
-  }
-  float number_in(const json& j, const std::string& path, double lo, double hi, bool open_lo, bool open_hi) const {
-    const double v = number(j, path);
-    if ((open_lo ? v <= lo : v < lo) || (open_hi ? v >= hi : v > hi)) {
-      std::ostringstream range;
-      range << (open_lo ? "(" : "[") << lo << ", " << hi << (open_hi ? ")" : "]");
-      std::ostringstream got;
-      got << v;
-      fail(path, "value " + got.str() + " is outside " + range.str());
-    }
-    return static_cast<float>(v);
-  }
-  float positive(const json& j, const std::string& path) const {
-    const double v = number(j, path);
-    if (!(v > 0)) fail(path, "must be > 0");
-    return static_cast<float>(v);
-  }
-  int64_t integer(const json& j, const std::string& path) const {
-    if (!j.is_number_integer()) fail(path, "expected an integer, got " + std::string(j.is_number() ? "a fraction" : j.type_name()));
-    if (j.is_number_unsigned() && j.get<uint64_t>() > static_cast<uint64_t>(INT64_MAX)) fail(path, "integer too large");
-    return j.get<int64_t>();
-  }
-  bool boolean(const json& j, const std::string& path) const {
-    if (!j.is_boolean()) fail(path, "expected true or false, got " + std::string(j.type_name()));
-    return j.get<bool>();
-  }
-  const std::string& string(const json& j, const std::string& path) const {
-    if (!j.is_string()) fail(path, "expected a string, got " + std::string(j.type_name()));
-    return j.get_ref<const std::string&>();
-  }
-  std::vector<double> numbers(const json& j, const std::string& path, std::initializer_list<size_t> sizes) const {
-    std::string expected;
-    for (size_t n : sizes) expected += (expected.empty() ? "" : " or ") + std::to_string(n);
-    if (!j.is_array()) fail(path, "expected an array of " + expected + " numbers, got " + std::string(j.type_name()));
-    bool size_ok = false;
-    for (size_t n : sizes) size_ok = size_ok || j.size() == n;
-    if (!size_ok)
-      fail(path, "expected an array of " + expected + " numbers, got " + std::to_string(j.size()) + " element" +
-                     (j.size() == 1 ? "" : "s"));
-    std::vector<double> out;
-    for (size_t i = 0; i < j.size(); ++i) out.push_back(number(j[i], child(path, i)));
-    return out;
-  }
-  Vec3 vec3(const json& j, const std::string& path) const {
-    const auto v = numbers(j, path, {3});
-    return {static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2])};
-  }
-  Vec3 direction(const json& j, const std::string& path) const {
-    const Vec3 v = vec3(j, path);
-    if (!(length(v) > 0)) fail(path, "direction must not be zero");
-    return normalize(v);
-  }
-  // Colours (reflectances, radiances, intensities): finite and >= 0.
-  Rgb color(const json& j, const std::string& path) const {
-    const auto v = numbers(j, path, {3});
-    for (size_t i = 0; i < 3; ++i)
-      if (v[i] < 0) fail(child(path, i), "colour components must be >= 0");
-    return {static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2])};
-  }
   Rgb reflectance(const json& j, const std::string& path) {
     const Rgb c = color(j, path);
     if (c.max_component() > 1) scene_.warnings.add("reflectances above 1 (not energy conserving)", file_ + " " + path);
@@ -390,14 +303,9 @@ class SceneReader {
     if (const auto it = material_index_.find(name); it != material_index_.end()) return it->second;
     const auto def = material_defs_.find(name);
     if (def == material_defs_.end()) {
-      std::string known, best;
-      size_t best_distance = 3;
-      for (const auto& [n, m] : material_defs_) {
-        known += (known.empty() ? "" : ", ") + n;
-        if (const size_t d = edit_distance(name, n); d < best_distance) best_distance = d, best = n;
-      }
-      fail(path, "unknown material '" + name + "'" + (best.empty() ? "" : " (did you mean '" + best + "'?)") +
-                     (known.empty() ? "; no materials are defined" : "; known materials: " + known));
+      std::vector<std::string> known;
+      for (const auto& [n, m] : material_defs_) known.push_back(n);
+      fail(path, unknown_name("material", name, known));
     }
     const uint32_t index = scene_.add_material(def->second);
     material_index_[name] = index;
@@ -541,6 +449,7 @@ class SceneReader {
         for (size_t i = first; i < scene_.objects.size(); ++i)
           scene_.objects[i].name = added == 1 ? name : name + "/" + scene_.objects[i].name;
       }
+      targets_.objects.push_back({name.empty() ? file.stem().string() : name, path, first, added, transform, find(j, "transform")});
       return;
     }
 
@@ -552,6 +461,7 @@ class SceneReader {
     object.material = find(j, "material") ? material_reference(j["material"], child(path, "material")) : default_material();
     object.mesh.apply(transform);
     clean_mesh(object.mesh, file_ + " " + path, scene_.warnings);
+    targets_.objects.push_back({object.name, path, scene_.objects.size(), 1, transform, find(j, "transform")});
     scene_.objects.push_back(std::move(object));
   }
 
@@ -561,21 +471,25 @@ class SceneReader {
     expect_object(j, path);
     const std::string& type = string(require(j, path, "type"), child(path, "type"));
     if (type == "point") {
-      check_known_keys(j, path, {"type", "position", "intensity"}, file_);
+      check_known_keys(j, path, {"type", "name", "position", "intensity"}, file_);
       PointLight l;
       l.position = vec3(require(j, path, "position"), child(path, "position"));
       l.intensity = color(require(j, path, "intensity"), child(path, "intensity"));
+      l.name = light_name(j, path);
+      if (!l.name.empty()) targets_.lights.push_back({l.name, path, AnimationTargets::Light::kPoint, scene_.point_lights.size()});
       scene_.point_lights.push_back(l);
     } else if (type == "directional") {
-      check_known_keys(j, path, {"type", "direction", "irradiance"}, file_);
+      check_known_keys(j, path, {"type", "name", "direction", "irradiance"}, file_);
       DirectionalLight l;
       l.direction = direction(require(j, path, "direction"), child(path, "direction"));
       l.irradiance = color(require(j, path, "irradiance"), child(path, "irradiance"));
+      l.name = light_name(j, path);
+      if (!l.name.empty()) targets_.lights.push_back({l.name, path, AnimationTargets::Light::kDirectional, scene_.directional_lights.size()});
       scene_.directional_lights.push_back(l);
     } else if (type == "area") {
       check_known_keys(j, path, {"type", "name", "quad", "emission", "color"}, file_);
       SceneObject object;
-      object.name = find(j, "name") ? string(j["name"], child(path, "name")) : "area light " + path;
+      object.name = find(j, "name") ? light_name(j, path) : "area light " + path;
       object.mesh = read_quad(require(j, path, "quad"), child(path, "quad"));
       Material m;
       m.name = object.name;
@@ -583,15 +497,27 @@ class SceneReader {
       m.emission = color(require(j, path, "emission"), child(path, "emission"));
       if (m.emission.is_black()) scene_.warnings.add("area lights with zero emission", file_ + " " + path);
       object.material = scene_.add_material(std::move(m));
+      if (find(j, "name")) targets_.lights.push_back({object.name, path, AnimationTargets::Light::kArea, scene_.objects.size()});
       scene_.objects.push_back(std::move(object));
     } else {
       fail(child(path, "type"), "unknown light type '" + type + "' (expected one of: point, directional, area)");
     }
   }
 
-  const std::string& file_;
+  // A light's optional name; names are unique among lights, so tracks can find them.
+  std::string light_name(const json& j, const std::string& path) const {
+    const json* n = find(j, "name");
+    if (!n) return "";
+    const std::string& name = string(*n, child(path, "name"));
+    if (name.empty()) fail(child(path, "name"), "light name is empty");
+    for (const AnimationTargets::Light& l : targets_.lights)
+      if (l.name == name) fail(child(path, "name"), "light name '" + name + "' is already used by " + l.path);
+    return name;
+  }
+
   std::filesystem::path base_dir_;
   Scene& scene_;
+  AnimationTargets targets_;  // what the animation's tracks can name
   std::map<std::string, Material> material_defs_;
   std::map<std::string, uint32_t> material_index_;
   std::optional<uint32_t> default_material_;
