@@ -14,16 +14,12 @@
 #include "sampling/hash.h"
 #include "sampling/warp.h"
 #include "scene/scene_loader.h"
+#include "support/object_lookup.h"
 
 namespace obscura {
 namespace {
 
-uint32_t object_named(const Scene& scene, const std::string& name) {
-  for (uint32_t i = 0; i < scene.objects.size(); ++i)
-    if (scene.objects[i].name == name) return i;
-  ADD_FAILURE() << "no object " << name;
-  return 0;
-}
+using obscura::testing::object_named;
 
 // `scene` with object `object`'s mesh moved on the CPU, as the scene loader places meshes.
 Scene moved_copy(const Scene& scene, uint32_t object, const Transform& t) {

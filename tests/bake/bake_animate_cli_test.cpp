@@ -12,6 +12,7 @@
 #include <string>
 
 #include "support/command.h"
+#include "support/gltf_checks.h"
 #include "support/scratch_dir_test.h"
 
 namespace fs = std::filesystem;
@@ -49,35 +50,8 @@ std::vector<std::vector<double>> read_csv(const std::string& file) {
   return rows;
 }
 
-struct Glb {
-  nlohmann::json json;
-  std::string bin;
-  explicit Glb(const std::string& file) {
-    const std::string b = bytes(file);
-    uint32_t length = 0;
-    std::memcpy(&length, b.data() + 12, 4);
-    json = nlohmann::json::parse(b.substr(20, length));
-    bin = b.substr(20 + length + 8);
-  }
-  template <class T>
-  std::vector<T> view(int index) const {
-    const nlohmann::json& v = json["bufferViews"][index];
-    std::vector<T> out(v["byteLength"].get<size_t>() / sizeof(T));
-    std::memcpy(out.data(), bin.data() + v.value("byteOffset", size_t(0)), out.size() * sizeof(T));
-    return out;
-  }
-  std::vector<float> floats(int accessor) const { return view<float>(json["accessors"][accessor]["bufferView"].get<int>()); }
-};
-
-void expect_valid_gltf(const std::string& file) {
-  const std::string script =
-      (fs::path(OBSCURA_TEST_DATA).parent_path().parent_path() / "tools" / "gltf-validator" / "validate.js").string();
-  const auto r = run_command("node", script + " " + file);
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  const nlohmann::json report = nlohmann::json::parse(r.output);
-  EXPECT_EQ(report["issues"]["numErrors"], 0) << r.output;
-  EXPECT_EQ(report["issues"]["numWarnings"], 0) << r.output;
-}
+using obscura::testing::expect_valid_gltf;
+using obscura::testing::Glb;
 
 class BakeAnimateCli : public obscura::testing::ScratchDirTest {
  protected:

@@ -21,6 +21,7 @@
 #include "scene/builtin_scenes.h"
 #include "scene/scene_loader.h"
 #include "support/command.h"
+#include "support/gltf_checks.h"
 #include "support/scratch_dir_test.h"
 
 namespace fs = std::filesystem;
@@ -39,23 +40,8 @@ class BakeCli : public obscura::testing::ScratchDirTest {
   }
 };
 
-// tools/gltf-validator, found from the tests' data directory (tests/data).
-std::string validator_script() {
-  return (fs::path(OBSCURA_TEST_DATA).parent_path().parent_path() / "tools" / "gltf-validator" /
-          "validate.js")
-      .string();
-}
-
-void expect_valid_gltf(const std::string& file) {
-  const std::string script = validator_script();
-  ASSERT_TRUE(fs::exists(fs::path(script).parent_path() / "node_modules" / "gltf-validator"))
-      << "the glTF validator is missing: run scripts/setup";
-  const auto r = run_command("node", script + " " + file);
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  const nlohmann::json report = nlohmann::json::parse(r.output);
-  EXPECT_EQ(report["issues"]["numErrors"], 0) << r.output;
-  EXPECT_EQ(report["issues"]["numWarnings"], 0) << r.output;
-}
+using obscura::testing::expect_valid_gltf;
+using obscura::testing::Glb;
 
 std::vector<std::vector<double>> read_csv(const std::string& file, std::string* header) {
   std::ifstream in(file);
@@ -260,25 +246,6 @@ TEST_F(BakeCli, ResumeWithoutACheckpointStartsFromScratch) {
   EXPECT_FALSE(fs::exists(path("none.ckpt")));
 }
 
-// A .glb read back by hand: its JSON and binary chunks, and float accessors.
-struct Glb {
-  nlohmann::json json;
-  std::string bin;
-  explicit Glb(const std::string& file) {
-    const std::string bytes = file_bytes(file);
-    uint32_t json_length = 0;
-    std::memcpy(&json_length, bytes.data() + 12, 4);
-    json = nlohmann::json::parse(bytes.substr(20, json_length));
-    bin = bytes.substr(20 + json_length + 8);
-  }
-  std::vector<float> floats(int accessor) const {
-    const nlohmann::json& a = json["accessors"][accessor];
-    const nlohmann::json& view = json["bufferViews"][a["bufferView"].get<int>()];
-    std::vector<float> out(view["byteLength"].get<size_t>() / 4);
-    std::memcpy(out.data(), bin.data() + view["byteOffset"].get<size_t>(), out.size() * 4);
-    return out;
-  }
-};
 
 // COLOR_0 follows glTF's meaning, 1 = unoccluded: with colour bleeding it is W / Rave per channel
 // (clamped to 1), W being the CSV's raw value, and the file says so in its extras.

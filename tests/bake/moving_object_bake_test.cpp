@@ -17,16 +17,12 @@
 #include "sampling/hash.h"
 #include "scene/scene_loader.h"
 #include "support/analytic_scenes.h"
+#include "support/object_lookup.h"
 
 namespace obscura {
 namespace {
 
-uint32_t object_named(const Scene& scene, const std::string& name) {
-  for (uint32_t i = 0; i < scene.objects.size(); ++i)
-    if (scene.objects[i].name == name) return i;
-  ADD_FAILURE() << "no object " << name;
-  return 0;
-}
+using obscura::testing::object_named;
 
 // The Cornell box with a tessellated floor (its vertices are elements) and a small yellow box
 // standing on it; with `mirror`, the back wall is a mirror.

@@ -10,24 +10,13 @@
 #include "core/error.h"
 #include "scene/scene_at_frame.h"
 #include "scene/scene_loader.h"
+#include "support/base64.h"
 #include "support/scratch_dir_test.h"
 
 namespace obscura {
 namespace {
 
-std::string base64(const std::vector<uint8_t>& bytes) {
-  static const char* const digits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  for (size_t i = 0; i < bytes.size(); i += 3) {
-    const uint32_t n = uint32_t(bytes[i]) << 16 | (i + 1 < bytes.size() ? uint32_t(bytes[i + 1]) << 8 : 0) |
-                       (i + 2 < bytes.size() ? bytes[i + 2] : 0);
-    out += digits[n >> 18 & 63];
-    out += digits[n >> 12 & 63];
-    out += i + 1 < bytes.size() ? digits[n >> 6 & 63] : '=';
-    out += i + 2 < bytes.size() ? digits[n & 63] : '=';
-  }
-  return out;
-}
+using obscura::testing::base64;
 
 // Node "mover" (translation (0,0,0) -> (2,0,0) LINEAR and scale 1 -> 3 by `scale_mode`, over 1 s)
 // with a child "spinner" at (0,0,1) turning 0 -> 90 degrees about y (LINEAR); the spinner holds the

@@ -10,6 +10,7 @@
 #include <map>
 
 #include "core/error.h"
+#include "support/base64.h"
 #include "support/scratch_dir_test.h"
 
 namespace obscura {
@@ -42,19 +43,7 @@ const char* const kQuadObj =
     "f -4 -1 -2 -3\r\n";
 const char* const kQuadMtl = "newmtl red_paint\r\nKd 0.63 0.065 0.05\r\n";
 
-std::string base64(const std::vector<uint8_t>& bytes) {
-  static const char* const digits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  for (size_t i = 0; i < bytes.size(); i += 3) {
-    const uint32_t n = uint32_t(bytes[i]) << 16 | (i + 1 < bytes.size() ? uint32_t(bytes[i + 1]) << 8 : 0) |
-                       (i + 2 < bytes.size() ? bytes[i + 2] : 0);
-    out += digits[n >> 18 & 63];
-    out += digits[n >> 12 & 63];
-    out += i + 1 < bytes.size() ? digits[n >> 6 & 63] : '=';
-    out += i + 2 < bytes.size() ? digits[n & 63] : '=';
-  }
-  return out;
-}
+using obscura::testing::base64;
 
 // A 2x2 24-bit BMP: red, green (top row), blue, white (bottom row).
 std::vector<uint8_t> tiny_bmp() {
