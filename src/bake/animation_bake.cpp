@@ -29,9 +29,6 @@ void bake_animation(const EmbreeDevice& device, const Scene& scene, int first, i
                     const std::function<void(const AnimationBakeFrame&)>& sink, Progress* progress) {
   if (!scene.animation) throw InputError(scene.source, "", "has no animation");
   const Animation& animation = *scene.animation;
-  if (bake.target == BakeTarget::Atlas)
-    throw InputError("", "--target", "animated bakes are per vertex or per patch (an atlas is one lightmap per frame: "
-                                     "bake it with --frame N)");
   std::vector<MovableObject> movable;
   for (size_t o = 0; o < scene.objects.size(); ++o)
     if (animation.moves(o)) movable.push_back({uint32_t(o), animation.object_motion(o, first)});

@@ -41,8 +41,8 @@ struct AnimationBakeFrame {
 
 // Bakes frames first .. last (inclusive, inside the animation) of `scene` (its rest pose, with
 // an animation) and calls `sink` after each, in frame order. `obscurance` as from
-// frozen_ambient_settings(). Throws InputError for an atlas target (per-texel animation bakes
-// are not supported) and whatever MovingObjectBake refuses; Cancelled when progress->cancel is
+// frozen_ambient_settings(). Throws InputError for whatever MovingObjectBake refuses (the atlas
+// target among them); Cancelled when progress->cancel is
 // set between frames.
 void bake_animation(const EmbreeDevice& device, const Scene& scene, int first, int last, const BakeSettings& bake,
                     const ObscuranceSettings& obscurance, const RenderSettings& render,

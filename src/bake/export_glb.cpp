@@ -270,10 +270,13 @@ void write_bake_glb(const std::string& path, const Scene& scene, const std::vect
   if (materials.empty()) materials.push_back({{"name", "default"}});
 
   std::vector<size_t> weight_channels;  // nodes whose mesh has per-frame targets
-  if (animation)
+  if (animation) {
+    const size_t exported =
+        size_t(std::count_if(meshes.begin(), meshes.end(), [](const BakedMesh& m) { return !m.indices.empty(); }));
     for (const auto& frame : animation->frames)
-      if (frame.size() != size_t(std::count_if(meshes.begin(), meshes.end(), [](const BakedMesh& m) { return !m.indices.empty(); })))
+      if (frame.size() != exported)
         throw InputError(path, "", "an animation frame does not have one entry per exported mesh");
+  }
   for (const BakedMesh& m : meshes) {
     if (m.indices.empty()) continue;
     std::vector<float> buffer;

@@ -98,8 +98,9 @@ class FrameManifest {
     const std::string pattern = std::filesystem::path(p.pattern()).filename().string();
     json_["version"] = 1;
     json_["outputs"][pattern][std::to_string(frame)] = digest;
-    write_file_atomically(path_, json_.dump(1) + "\n");
   }
+  // After a frame's files are written, so the manifest never vouches for a file not yet there.
+  void save() const { write_file_atomically(path_, json_.dump(1) + "\n"); }
   const std::string& path() const { return path_; }
 
  private:
@@ -209,6 +210,7 @@ int run_animate(const AnimateOptions& o) {
         else write_image(path, result.image, ToneMap{o.render.exposure});
         manifests.at(manifest_path(p)).record(p, frame, digest);
       }
+      for (const auto& [path, manifest] : manifests) manifest.save();
       ++rendered;
       seconds += result.seconds;
       rays += result.rays.total();

@@ -3,6 +3,8 @@
 // CSV and PLY files, one .glb that plays the frames, a preview video, and a report per frame.
 #include "cli/bake_animation.h"
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -29,7 +31,6 @@ namespace {
 std::vector<GlbMeshFrame> glb_frame(const std::vector<BakedMesh>& first, const std::vector<BakedMesh>& now,
                                     const std::vector<Transform>& motion) {
   std::vector<GlbMeshFrame> out;
-  size_t slot = 0;
   for (size_t m = 0; m < now.size(); ++m) {
     if (now[m].indices.empty()) continue;
     GlbMeshFrame f;
@@ -42,7 +43,6 @@ std::vector<GlbMeshFrame> glb_frame(const std::vector<BakedMesh>& first, const s
       }
     }
     out.push_back(std::move(f));
-    ++slot;
   }
   return out;
 }
@@ -162,10 +162,9 @@ int run_animated_bake(const LoadedScene& loaded, const BakeRequest& request, con
                         {"rays", f.rays},
                         {"seconds", f.seconds}});
       if (!o.single_frame) {
-        bar.set_stage(uint64_t(f.frame - range.first + 1), uint64_t(range.count()));
         if (!o.quiet_frames)
           std::fprintf(stderr, "%sobscura: frame %d: %s of %s elements recomputed (%s changed), %s rays, %.3f s\n",
-                       o.progress ? "\r\033[2K" : "", f.frame, format_count(f.update.recomputed.size()).c_str(),
+                       o.progress || ::isatty(STDERR_FILENO) ? "\r\033[2K" : "", f.frame, format_count(f.update.recomputed.size()).c_str(),
                        format_count(f.bake.elements().elements.size()).c_str(),
                        format_count(f.update.changed.size()).c_str(), format_count(f.rays).c_str(), f.seconds);
       }
@@ -193,7 +192,7 @@ int run_animated_bake(const LoadedScene& loaded, const BakeRequest& request, con
   for (const std::string& f : glbs) {
     const BakeNormalisation normalisation{obscurance.color_bleeding, ambient.average_reflectivity,
                                           ambient.ambient_intensity};
-    write_bake_glb(f, scene_at_frame(scene, range.first), first_meshes, nullptr, normalisation, &glb_animation);
+    write_bake_glb(f, scene, first_meshes, nullptr, normalisation, &glb_animation);
   }
   if (!video.empty()) {
     encode_video(preview->pattern->ffmpeg_pattern(), range.first, range.count(), animation.fps, video);
