@@ -88,10 +88,14 @@ TEST_F(AnimateCli, ARestartRendersOnlyWhatIsMissingOrStale) {
 }
 
 TEST_F(AnimateCli, AnInterruptedJobKeepsItsFinishedFramesAndResumes) {
-  // Frames of about a second each; SIGINT after 2.5 s lands inside a frame.
+  // Frames of about a second each. SIGINT once frame 0 is written lands inside a later frame,
+  // however slowly a loaded machine starts the job (a fixed delay could arrive before the
+  // handler is installed, and the default action would kill it).
   const std::string command = "animate builtin:cornell-moving --frames 0:5 --width 240 --height 180 --spp 16 --threads 1 -o " +
                               path("f_####.png") + " --stats-json " + path("a.json");
-  const Result r = obscura::testing::run_command("timeout --preserve-status -s INT 2.5 " + obscura::testing::obscura_binary(), command);
+  const Result r = obscura::testing::run_command(
+      "sh", "-c '" + obscura::testing::obscura_binary() + " " + command + " & job=$!; i=0; while [ ! -e " +
+                path("f_0000.png") + " ] && [ $i -lt 1200 ]; do sleep 0.05; i=$((i+1)); done; kill -INT $job; wait $job'");
   if (r.exit_code == 0) GTEST_SKIP() << "the job finished before the interrupt";
   ASSERT_EQ(r.exit_code, 130) << r.output;
   EXPECT_NE(r.output.find("the same command resumes"), std::string::npos) << r.output;
