@@ -26,6 +26,7 @@
 #include "core/error.h"
 #include "core/file_extension.h"
 #include "image/image_io.h"
+#include "render/frame_renderer.h"
 #include "render/render_job.h"
 #include "scene/scene_at_frame.h"
 
@@ -38,6 +39,8 @@ struct AnimateOptions {
   std::vector<std::string> outputs;
   std::string frames;  // "A:B", "A:", ":B" or "N"; empty: the animation's range
   std::string stats_json;
+  std::string reuse;  // empty: the integrator's default where it applies, else none
+  uint32_t reuse_frames = 2;
   RenderOptions render;
 };
 
@@ -47,7 +50,7 @@ constexpr const char* kDefaultOutput = "animation.mp4";
 // and AOV of PNG outputs, the camera and the lights (bake_fingerprint counts lights only where
 // they set Rave; a render's direct light always depends on them).
 nlohmann::json frame_settings(const LoadedScene& loaded, const RenderOptions& o, const Scene& posed,
-                              const Camera& camera) {
+                              const Camera& camera, const std::string& reuse, uint32_t reuse_frames) {
   nlohmann::json lights = nlohmann::json::array();
   for (const PointLight& l : posed.point_lights)
     lights.push_back({l.position.x, l.position.y, l.position.z, l.intensity.r, l.intensity.g, l.intensity.b});
@@ -59,7 +62,8 @@ nlohmann::json frame_settings(const LoadedScene& loaded, const RenderOptions& o,
           {"camera",
            {camera.position.x, camera.position.y, camera.position.z, camera.look_at.x, camera.look_at.y,
             camera.look_at.z, camera.up.x, camera.up.y, camera.up.z, camera.fov_degrees}},
-          {"lights", lights}};
+          {"lights", lights},
+          {"reuse", {reuse, reuse_frames}}};
 }
 
 std::string hex(uint64_t v) {
@@ -107,6 +111,26 @@ class FrameManifest {
   std::string path_;
   nlohmann::json json_ = nlohmann::json::object();
 };
+
+// A rendered frame's line of --stats-json: time, rays by kind, the ambient term and what it reused.
+nlohmann::json frame_json(int frame, const FrameRender& made, uint64_t pixels) {
+  const RenderResult& r = made.result;
+  const FrameReuseStats& u = made.reuse;
+  uint64_t weighted = 0;
+  for (size_t k = 0; k < u.reused_per_pixel_histogram.size(); ++k) weighted += k * u.reused_per_pixel_histogram[k];
+  return {{"frame", frame},
+          {"skipped", false},
+          {"seconds", r.seconds},
+          {"ambient_seconds", r.ambient_seconds},
+          {"rays", r.rays.to_json()},
+          {"IA", {r.ambient_intensity.r, r.ambient_intensity.g, r.ambient_intensity.b}},
+          {"native_samples", u.native_samples},
+          {"reused_samples", u.reused_samples},
+          {"native_spp_mean", pixels ? double(u.native_samples) / pixels : 0.0},
+          {"reused_spp_mean", pixels ? double(weighted) / pixels : 0.0},
+          {"reused_spp_histogram", u.reused_per_pixel_histogram},
+          {"peak_cache_bytes", u.peak_cache_bytes}};
+}
 
 std::string manifest_path(const FramePattern& pattern) { return pattern.prefix() + "frames.json"; }
 
@@ -167,12 +191,27 @@ int run_animate(const AnimateOptions& o) {
   if (!o.stats_json.empty()) check_writable(o.stats_json);
 
   EmbreeDevice device(loaded.render.threads);
+  FrameRendererInputs reuse_inputs{device,           loaded.scene, loaded.camera, loaded.render, loaded.obscurance,
+                                   o.reuse_frames, range.first,  range.last};
+  std::string reuse = o.reuse;
+  if (reuse.empty()) {
+    // The integrator's own reuse where the animation allows it; otherwise independent frames, said once.
+    reuse = default_frame_reuse(loaded.render.integrator);
+    if (auto why = frame_reuse_refusal(reuse, reuse_inputs)) {
+      std::fprintf(stderr, "obscura: frames rendered independently (--reuse none): %s reuse does not apply: %s\n",
+                   reuse.c_str(), why->c_str());
+      reuse = "none";
+    }
+  }
+  const std::unique_ptr<FrameRenderer> renderer = make_frame_renderer(reuse, reuse_inputs);
   Progress progress;
   cancel_on_interrupt(progress);
   nlohmann::json frame_stats = nlohmann::json::array();
   int rendered = 0, skipped = 0;
   double seconds = 0;
-  uint64_t rays = 0;
+  uint64_t rays = 0, native = 0, reused = 0;
+  size_t peak_cache = 0;
+  const uint64_t pixels = uint64_t(loaded.render.width) * loaded.render.height;
   {
     ProgressBar bar(progress, "animate", o.render.progress);
     for (int frame = range.first; frame <= range.last; ++frame) {
@@ -182,7 +221,7 @@ int run_animate(const AnimateOptions& o) {
       // the moving bounds would shake.
       const Camera camera = posed.camera ? *posed.camera : loaded.camera;
       const std::string digest =
-          hex(bake_fingerprint(posed, frame_settings(loaded, o.render, posed, camera), BakeElements{}).digest());
+          hex(bake_fingerprint(posed, frame_settings(loaded, o.render, posed, camera, reuse, o.reuse_frames), BakeElements{}).digest());
       bool done = true;
       for (const FramePattern& p : patterns)
         done = done && std::filesystem::exists(p.path(frame)) && manifests.at(manifest_path(p)).vouches(p, frame, digest);
@@ -192,10 +231,9 @@ int run_animate(const AnimateOptions& o) {
         continue;
       }
       progress.done = 0;
-      const RayScene scene(device, posed);
-      RenderResult result;
+      FrameRender made;
       try {
-        result = render_image(scene, camera, loaded.render, loaded.obscurance, &progress);
+        made = renderer->render(frame, &progress);
       } catch (const Cancelled&) {
         bar.stop();
         std::fprintf(stderr,
@@ -204,6 +242,7 @@ int run_animate(const AnimateOptions& o) {
                      frame, rendered, skipped);
         return 130;
       }
+      const RenderResult& result = made.result;
       for (const FramePattern& p : patterns) {
         const std::string path = p.path(frame);
         if (is_png(path)) write_png(path, result.image, o.render.png_aov, ToneMap{o.render.exposure});
@@ -214,18 +253,21 @@ int run_animate(const AnimateOptions& o) {
       ++rendered;
       seconds += result.seconds;
       rays += result.rays.total();
-      frame_stats.push_back({{"frame", frame},
-                             {"skipped", false},
-                             {"seconds", result.seconds},
-                             {"build_seconds", scene.build_seconds()},
-                             {"ambient_seconds", result.ambient_seconds},
-                             {"rays", result.rays.total()},
-                             {"IA", {result.ambient_intensity.r, result.ambient_intensity.g, result.ambient_intensity.b}}});
+      native += made.reuse.native_samples;
+      reused += made.reuse.reused_samples;
+      peak_cache = std::max(peak_cache, made.reuse.peak_cache_bytes);
+      frame_stats.push_back(frame_json(frame, made, pixels));
     }
   }
   std::fprintf(stderr, "obscura: frames %d..%d: %d rendered (%.3f s, %.2f s per frame, %s rays), %d already done\n",
                range.first, range.last, rendered, seconds, rendered ? seconds / rendered : 0.0,
                format_count(rays).c_str(), skipped);
+  if (reuse != "none" && rendered > 0)
+    std::fprintf(stderr,
+                 "obscura: --reuse %s: per pixel and frame %.2f native and %.2f reused samples; reuse caches peaked at "
+                 "%.1f MiB\n",
+                 reuse.c_str(), double(native) / (double(pixels) * rendered), double(reused) / (double(pixels) * rendered),
+                 peak_cache / 1048576.0);
   for (const std::string& video : videos) {
     const FramePattern& frames = patterns[*video_frames];
     encode_video(frames.ffmpeg_pattern(), range.first, range.count(), animation.fps, video);
@@ -240,6 +282,11 @@ int run_animate(const AnimateOptions& o) {
                             {"skipped", skipped},
                             {"seconds", seconds},
                             {"rays", rays},
+                            {"reuse", reuse},
+                            {"reuse_frames", o.reuse_frames},
+                            {"native_samples", native},
+                            {"reused_samples", reused},
+                            {"peak_cache_bytes", peak_cache},
                             {"outputs", outputs},
                             {"per_frame", frame_stats},
                             {"settings", {{"render", to_json(loaded.render)}, {"obscurance", to_json(loaded.obscurance)}}}};
@@ -259,7 +306,14 @@ Command add_animate_command(CLI::App& app) {
                 "Outputs: numbered images (frames/shot_####.png, .exr with every AOV) and/or a video (.mp4, through "
                 "ffmpeg; default animation.mp4, its frames kept in animation_frames/)");
   c->add_option("--frames", o->frames, "Frames to render, A:B (inclusive), A:, :B or N (default: the animation's range)");
-  c->add_option("--stats-json", o->stats_json, "Write per-frame timing and ray counts as JSON");
+  c->add_option("--stats-json", o->stats_json, "Write per-frame timing, ray counts and reuse as JSON");
+  c->add_option("--reuse", o->reuse,
+                "What frames share (dissertation ch. 7); default: obscurance for the obscurance integrator where the "
+                "animation allows it, else none. " + frame_reuse_help())
+      ->check(CLI::IsMember(frame_reuse_names()));
+  c->add_option("--reuse-frames", o->reuse_frames,
+                "n of a group of 2n+1 neighbour frames that share samples (camera reuse; default 2)")
+      ->check(CLI::Range(0u, 64u));
   o->render.add_to(*c);
   return [o] { return run_animate(*o); };
 }

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,10 @@ struct IntegratorInputs {
   const std::vector<VirtualPointLight>* vpls = nullptr;  // --expand-direct (4.4), else null
   const PixelObscuranceCache* sparse = nullptr;           // --sparse (8.3.1): first-hit W per pixel, else null
   const AmbientField* ambient_field = nullptr;            // --ambient local (8.3.2): IA per point, else null
+  // What W's rays that escape count with colour bleeding, where it is not Rave: in an animation
+  // with light-shot Rave, the analytic Rave (render_job), so W holds still while lights move.
+  std::optional<Rgb> open_reflectivity;
+  Rgb w_open_reflectivity() const { return open_reflectivity.value_or(average_reflectivity); }
   // IA at a point facing `n`: the field's where there is one, else ambient_intensity.
   Rgb ambient_at(Vec3 p, Vec3 n) const { return ambient_field ? ambient_field->at(p, n) : ambient_intensity; }
 };

@@ -1,6 +1,7 @@
 #include "render/light_set.h"
 
 #include <cmath>
+#include <cstring>
 
 #include "sampling/warp.h"
 
@@ -55,9 +56,30 @@ float LightSet::pdf_area(uint32_t object, uint32_t triangle) const {
   return select_->pmf(i) / triangles_[i].area;
 }
 
+size_t LightSet::memo_slots() const {
+  return 1 + scene_.scene().point_lights.size() + scene_.scene().directional_lights.size();
+}
+
+namespace {
+// Whether the shadow ray `make_ray()` (towards `target`) is unoccluded: from the memo slot when it
+// remembers this very target (bitwise, so the very ray), else traced and remembered.
+template <class MakeRay>
+bool visible(const RayScene& scene, const MakeRay& make_ray, Vec3 target, ShadowMemoSlot* slot, RayCounts& counts) {
+  if (slot && slot->state != 0 && std::memcmp(&slot->target, &target, sizeof target) == 0) {
+    ++counts.shadow_remembered;
+    return slot->state == 1;
+  }
+  ++counts.shadow;
+  const bool v = !scene.occluded(make_ray());
+  if (slot) *slot = {target, uint8_t(v ? 1 : 2)};
+  return v;
+}
+}  // namespace
+
 Rgb LightSet::direct_lambert(Vec3 p, Vec3 ng, Vec3 n, Rgb r, float u_select, Vec2 u_point, bool mis_bsdf,
-                             float bsdf_pick, RayCounts& counts) const {
+                             float bsdf_pick, RayCounts& counts, ShadowMemoSlot* memo) const {
   Rgb sum(0.0f);
+  size_t slot = 1;  // slot 0 is the area-light sample
   const Rgb f = r * kInvPi;
   if (!triangles_.empty()) {
     const LightPointSample ls = sample_area(u_select, u_point);
@@ -66,8 +88,7 @@ Rgb LightSet::direct_lambert(Vec3 p, Vec3 ng, Vec3 n, Rgb r, float u_select, Vec
     const Vec3 wi = d / std::sqrt(dist2);
     const float cos_s = dot(wi, n), cos_l = -dot(wi, ls.normal);
     if (cos_s > 0 && cos_l > 0 && dot(wi, ng) > 0) {
-      ++counts.shadow;
-      if (!scene_.occluded(spawn_ray_to(p, ng, ls.point))) {
+      if (visible(scene_, [&] { return spawn_ray_to(p, ng, ls.point); }, ls.point, memo, counts)) {
         const float pdf_solid_angle = ls.pdf_area * dist2 / cos_l;
         float weight = 1.0f;
         if (mis_bsdf) weight = power_heuristic(pdf_solid_angle, bsdf_pick * cos_s * kInvPi);
@@ -76,20 +97,23 @@ Rgb LightSet::direct_lambert(Vec3 p, Vec3 ng, Vec3 n, Rgb r, float u_select, Vec
     }
   }
   for (const PointLight& light : scene_.scene().point_lights) {
+    ShadowMemoSlot* m = memo ? memo + slot : nullptr;
+    ++slot;
     const Vec3 d = light.position - p;
     const float dist2 = dot(d, d);
     const Vec3 wi = d / std::sqrt(dist2);
     const float cos_s = dot(wi, n);
     if (cos_s <= 0 || dot(wi, ng) <= 0) continue;
-    ++counts.shadow;
-    if (!scene_.occluded(spawn_ray_to(p, ng, light.position))) sum += light.intensity * f * (cos_s / dist2);
+    if (visible(scene_, [&] { return spawn_ray_to(p, ng, light.position); }, light.position, m, counts))
+      sum += light.intensity * f * (cos_s / dist2);
   }
   for (const DirectionalLight& light : scene_.scene().directional_lights) {
+    ShadowMemoSlot* m = memo ? memo + slot : nullptr;
+    ++slot;
     const Vec3 wi = -light.direction;
     const float cos_s = dot(wi, n);
     if (cos_s <= 0 || dot(wi, ng) <= 0) continue;
-    ++counts.shadow;
-    if (!scene_.occluded(spawn_ray(p, ng, wi))) sum += light.irradiance * f * cos_s;
+    if (visible(scene_, [&] { return spawn_ray(p, ng, wi); }, wi, m, counts)) sum += light.irradiance * f * cos_s;
   }
   return sum;
 }

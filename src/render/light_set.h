@@ -24,6 +24,15 @@ struct LightPointSample {
   float pdf_area;  // selection probability / triangle area
 };
 
+// The answers of one shading point's shadow rays, kept between frames of a light animation (7.3):
+// the point does not move, so a ray towards a light sample that did not move either is the same
+// ray, and its answer is remembered instead of traced. One slot per light query: the area-light
+// sample first, then each point light, then each directional light (LightSet::memo_slots()).
+struct ShadowMemoSlot {
+  Vec3 target;        // the light point, or the direction to a directional light
+  uint8_t state = 0;  // 0 nothing remembered, 1 visible, 2 occluded
+};
+
 class LightSet {
  public:
   explicit LightSet(const RayScene& scene);
@@ -40,8 +49,12 @@ class LightSet {
   // `mis_bsdf` weights the area-light sample against cosine BSDF sampling with the power heuristic
   // (the path tracer does; the obscurance renderer samples lights only). `bsdf_pick` is the
   // probability with which the caller's BSDF sampling would have chosen this lobe.
+  // With `memo` (memo_slots() slots of this point), rays towards targets a slot remembers are
+  // answered from it (counts.shadow_remembered), others traced and remembered.
   Rgb direct_lambert(Vec3 p, Vec3 ng, Vec3 n, Rgb r, float u_select, Vec2 u_point, bool mis_bsdf, float bsdf_pick,
-                     RayCounts& counts) const;
+                     RayCounts& counts, ShadowMemoSlot* memo = nullptr) const;
+  // Shadow-memo slots per shading point: the same for every frame of an animation.
+  size_t memo_slots() const;
 
  private:
   const RayScene& scene_;

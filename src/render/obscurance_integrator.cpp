@@ -27,13 +27,13 @@ ObscuranceIntegrator::ObscuranceIntegrator(const IntegratorInputs& inputs)
       falloff_(make_falloff(inputs.obscurance.rho)),
       estimator_(std::make_unique<ObscuranceEstimator>(inputs.scene, *falloff_, *obscurance_sampler_, inputs.dmax,
                                                         inputs.obscurance.color_bleeding,
-                                                        inputs.average_reflectivity,
+                                                        inputs.w_open_reflectivity(),
                                                         nondiffuse_settings(inputs.obscurance))) {
   if (inputs.obscurance.target_error) adaptive_ = std::make_unique<AdaptiveObscuranceEstimator>(*estimator_);
 }
 
-Rgb ObscuranceIntegrator::expanded_direct(Vec3 p, Vec3 ng, Vec3 ns, Rgb r, uint64_t element,
-                                          RayCounts& counts) const {
+Rgb ObscuranceIntegrator::expanded_direct(const IntegratorInputs& lighting, Vec3 p, Vec3 ng, Vec3 ns, Rgb r,
+                                          uint64_t element, RayCounts& counts) const {
   // Radiance R / pi * sum of Phi_v cos_p cos_v / d^2 over every visible VPL, at any distance: the
   // ambient term no longer holds the first bounce (render_job), so a VPL left out would be light
   // lost. d^2 is clamped at (dmax / 10)^2 so that points next to a VPL do not spike (the usual
@@ -41,7 +41,7 @@ Rgb ObscuranceIntegrator::expanded_direct(Vec3 p, Vec3 ng, Vec3 ns, Rgb r, uint6
   const float clamp2 = in_.dmax * in_.dmax * 0.01f;
   // A systematic subset: every stride-th VPL from a hashed start, so each is visited with
   // probability 1 / stride and the sum times stride is unbiased (the VPLs are in random order).
-  const std::vector<VirtualPointLight>& vpls = *in_.vpls;
+  const std::vector<VirtualPointLight>& vpls = *lighting.vpls;
   const size_t n = vpls.size(), wanted = in_.obscurance.vpl_samples;
   const double stride = wanted == 0 || wanted >= n ? 1.0 : double(n) / wanted;
   const double start = stride * hash_to_float(hash_combine(element, 0x56504c));
@@ -63,7 +63,7 @@ Rgb ObscuranceIntegrator::expanded_direct(Vec3 p, Vec3 ng, Vec3 ns, Rgb r, uint6
 
 struct ObscuranceIntegrator::Batch {
   std::vector<ObscuranceQuery> queries;
-  std::vector<PendingObscurance> pending;  // one per query
+  std::vector<uint32_t> side_of;  // per query: the side (index into RecordedPaths::sides) it fills
   std::vector<ObscuranceEstimate> estimates;
   ObscuranceScratch scratch;
 };
@@ -77,7 +77,7 @@ void ObscuranceIntegrator::first_hit_obscurance(const CameraSample* samples, siz
   queries.clear();
   sample_of.clear();
   for (size_t i = 0; i < count; ++i) {
-    // The conditions under which trace_path() estimates W at depth 0, side 0.
+    // The conditions under which record_path() estimates W at depth 0, side 0.
     out[i].reset();
     Hit h;
     if (!in_.scene.intersect(samples[i].ray, &h)) continue;
@@ -101,33 +101,30 @@ void ObscuranceIntegrator::trace(const Ray& camera_ray, uint64_t pixel, uint32_t
 }
 
 void ObscuranceIntegrator::trace_many(const CameraSample* samples, size_t count, Rgb* aovs, RayCounts& counts) const {
-  constexpr size_t aov_count = kAovCount;
   // One per thread, kept warm: a batch allocates nothing once its vectors have grown.
+  thread_local RecordedPaths paths;
+  paths.clear();
+  record_many(samples, count, paths, counts);
+  shade_many(samples, count, paths, 0, in_, aovs, counts);
+}
+
+void ObscuranceIntegrator::record_many(const CameraSample* samples, size_t count, RecordedPaths& paths,
+                                       RayCounts& counts) const {
   thread_local Batch batch;
   batch.queries.clear();
-  batch.pending.clear();
-  for (size_t i = 0; i < count; ++i) trace_path(samples[i], static_cast<uint32_t>(i), aovs + i * aov_count, counts, batch);
+  batch.side_of.clear();
+  for (size_t i = 0; i < count; ++i) record_path(samples[i], paths, counts, batch);
   batch.estimates.resize(batch.queries.size());
   estimator_->estimate_many(batch.queries.data(), batch.queries.size(), Dim::Obscurance, batch.estimates.data(),
                             batch.scratch);
   for (size_t q = 0; q < batch.queries.size(); ++q) {
-    const PendingObscurance& p = batch.pending[q];
-    const ObscuranceEstimate& w = batch.estimates[q];
-    counts.obscurance += w.traced;
-    Rgb* out = aovs + p.sample * aov_count;
-    const Rgb indirect = p.reflected * w.w;
-    out[kFinal] += p.throughput * indirect;
-    if (p.primary) {
-      out[kIndirect] += indirect;
-      if (p.front) out[kObscurance] += w.w;
-    } else {
-      out[kSpecular] += p.throughput * indirect;
-    }
+    counts.obscurance += batch.estimates[q].traced;
+    paths.sides[batch.side_of[q]].w = batch.estimates[q].w;
   }
 }
 
-void ObscuranceIntegrator::trace_path(const CameraSample& cs, uint32_t index, Rgb* aovs, RayCounts& counts,
-                                      Batch& batch) const {
+void ObscuranceIntegrator::record_path(const CameraSample& cs, RecordedPaths& paths, RayCounts& counts,
+                                       Batch& batch) const {
   const RayScene& scene = in_.scene;
   const uint64_t pixel = cs.pixel;
   const uint32_t sample = cs.sample;
@@ -135,18 +132,17 @@ void ObscuranceIntegrator::trace_path(const CameraSample& cs, uint32_t index, Rg
   Rgb throughput(1.0f);
   ++counts.camera;
   for (uint32_t depth = 0; depth < in_.render.max_depth; ++depth) {
-    const bool primary = depth == 0;
     Hit hit;
     if (!scene.intersect(ray, &hit)) break;
     const SurfacePoint sp = scene.surface(ray, hit);
     const Material& m = scene.material(sp.material);
     const uint32_t dim = depth * Dim::kDimsPerBounce;
-    Rgb light(0.0f);  // what this hit sends towards the previous vertex
-
-    if (m.is_emissive() && sp.front_face) {
-      light += m.emission;
-      if (primary) aovs[kDirect] += m.emission;
-    }
+    RecordedHit& rh = paths.hits.emplace_back();
+    rh.throughput = throughput;
+    rh.material = sp.material;
+    rh.first_side = static_cast<uint32_t>(paths.sides.size());
+    rh.depth = static_cast<uint8_t>(depth);
+    rh.front_face = sp.front_face;
     // Diffuse reflection and diffuse transmission share the same recipe on opposite sides.
     // One-sided materials are black from behind.
     if (!m.two_sided && !sp.front_face) break;
@@ -158,61 +154,48 @@ void ObscuranceIntegrator::trace_path(const CameraSample& cs, uint32_t index, Rg
     for (int side = 0; side < 2; ++side) {
       const Rgb r = lobes[side], r_ambient = ambient_lobes[side];
       if (r.is_black() && r_ambient.is_black()) continue;
-      const Vec3 ng = side == 0 ? sp.geometric_normal : -sp.geometric_normal;
-      const Vec3 ns = side == 0 ? sp.shading_normal : -sp.shading_normal;
+      RecordedSide rs;
+      rs.position = sp.position;
+      rs.ng = side == 0 ? sp.geometric_normal : -sp.geometric_normal;
+      rs.ns = side == 0 ? sp.shading_normal : -sp.shading_normal;
+      rs.side = static_cast<uint8_t>(side);
       const uint64_t element = obscurance_element(pixel, sample, depth, side);
       if (side == 1 && m.has_inner_obscurance()) {
         // A solid translucent material (6.2.3): no direct light, the inner obscurance of eq. 6.1.
-        const InnerObscuranceEstimate g =
-            estimate_inner_obscurance(scene, *inner_sampler_, sp.position, ng, ns, m.inner_dmax, element, Dim::Obscurance);
+        const InnerObscuranceEstimate g = estimate_inner_obscurance(scene, *inner_sampler_, sp.position, rs.ng, rs.ns,
+                                                                    m.inner_dmax, element, Dim::Obscurance);
         counts.obscurance += g.traced;
-        const Rgb indirect = m.absorption * m.translucent * in_.average_reflectivity * in_.ambient_at(sp.position, ns) * g.g;
-        light += indirect;
-        if (primary) aovs[kIndirect] += indirect;
-        continue;
-      }
-      Rgb direct(0.0f);
-      if (!r.is_black()) {
-        const Vec2 u_light = pixel_sampler_->get_2d(pixel, sample, dim + Dim::LightPoint);
-        const float u_select = pixel_sampler_->get_1d(pixel, sample, dim + Dim::LightSelect);
-        direct = in_.lights.direct_lambert(sp.position, ng, ns, r, u_select, u_light, false, 1.0f, counts);
-      }
-      // Indirect light R(P) IA W(P): W now when cached (--sparse) or adaptive, else once the
-      // batch's paths are done.
-      Rgb indirect(0.0f);
-      Rgb cached;
-      const Rgb ia = in_.ambient_at(sp.position, ng);
-      if (primary && side == 0 && in_.sparse && in_.sparse->lookup(pixel, sp, &cached)) {
-        ++counts.sparse_lookups;  // W from the sparse cache: no rays
-        indirect = r * ia * cached;
-        aovs[kObscurance] += cached;
-      } else if (adaptive_) {
-        const ObscuranceEstimate w = adaptive_->estimate(sp.position, ng, ns, element, Dim::Obscurance,
-                                                         *in_.obscurance.target_error, in_.obscurance.max_rays);
-        counts.record_batches(w.rays / adaptive_->batch_rays());
-        counts.obscurance += w.traced;
-        indirect = r_ambient * ia * w.w;
-        if (primary && side == 0) aovs[kObscurance] += w.w;
+        rs.kind = RecordedSide::kInner;
+        rs.w = Rgb(g.g);
       } else {
-        batch.queries.push_back({sp.position, ng, ns, element});
-        batch.pending.push_back({index, r_ambient * ia, throughput, primary, side == 0});
+        rs.r = r;
+        rs.r_ambient = r_ambient;
+        if (!r.is_black()) {
+          rs.u_light = pixel_sampler_->get_2d(pixel, sample, dim + Dim::LightPoint);
+          rs.u_select = pixel_sampler_->get_1d(pixel, sample, dim + Dim::LightSelect);
+        }
+        // W now when cached (--sparse) or adaptive, else once the batch's paths are done.
+        Rgb cached;
+        if (depth == 0 && side == 0 && in_.sparse && in_.sparse->lookup(pixel, sp, &cached)) {
+          ++counts.sparse_lookups;  // W from the sparse cache: no rays
+          rs.w = cached;
+        } else if (adaptive_) {
+          const ObscuranceEstimate w = adaptive_->estimate(sp.position, rs.ng, rs.ns, element, Dim::Obscurance,
+                                                           *in_.obscurance.target_error, in_.obscurance.max_rays);
+          counts.record_batches(w.rays / adaptive_->batch_rays());
+          counts.obscurance += w.traced;
+          rs.w = w.w;
+        } else {
+          batch.queries.push_back({sp.position, rs.ng, rs.ns, element});
+          batch.side_of.push_back(static_cast<uint32_t>(paths.sides.size()));
+        }
       }
-      if (in_.vpls && !r.is_black()) indirect += expanded_direct(sp.position, ng, ns, r, element, counts);
-      light += direct + indirect;
-      if (primary && side == 0) {
-        aovs[kDiffuse] += r;
-        aovs[kDirect] += direct;
-        aovs[kIndirect] += indirect;
-      } else if (primary) {
-        aovs[kDirect] += direct;
-        aovs[kIndirect] += indirect;
-      }
+      paths.sides.push_back(rs);
+      ++rh.side_count;
     }
-    aovs[kFinal] += throughput * light;
-    if (!primary) aovs[kSpecular] += throughput * light;
 
     // One continuation ray: a mirror or glass lobe chosen by its share of their sum, weighted by
-    // the sum, so rays do not multiply (the diffuse and translucent lobes were estimated above).
+    // the sum, so rays do not multiply (the diffuse and translucent lobes were recorded above).
     const LobeFractions delta{0, m.specular, m.transparent, 0};
     if (!(delta.sum() > 0)) break;
     const Vec3 wo = -ray.direction;
@@ -229,6 +212,58 @@ void ObscuranceIntegrator::trace_path(const CameraSample& cs, uint32_t index, Rg
     if (throughput.is_black()) break;
     ray = spawn_ray(sp.position, sp.geometric_normal, dir);
     ++counts.specular;
+  }
+  paths.first_hit.push_back(static_cast<uint32_t>(paths.hits.size()));
+}
+
+void ObscuranceIntegrator::shade_many(const CameraSample* samples, size_t count, const RecordedPaths& paths,
+                                      size_t first, const IntegratorInputs& lighting, Rgb* aovs,
+                                      RayCounts& counts, ShadowMemoSlot* shadow_memo) const {
+  const size_t memo_slots = shadow_memo ? lighting.lights.memo_slots() : 0;
+  for (size_t i = 0; i < count; ++i) {
+    const uint64_t pixel = samples[i].pixel;
+    const uint32_t sample = samples[i].sample;
+    Rgb* out = aovs + i * kAovCount;
+    for (uint32_t h = paths.first_hit[first + i]; h < paths.first_hit[first + i + 1]; ++h) {
+      const RecordedHit& rh = paths.hits[h];
+      const bool primary = rh.depth == 0;
+      const Material& m = lighting.scene.material(rh.material);  // the frame's emission
+      Rgb light(0.0f);  // what this hit sends towards the previous vertex
+      if (m.is_emissive() && rh.front_face) {
+        light += m.emission;
+        if (primary) out[kDirect] += m.emission;
+      }
+      for (uint32_t k = rh.first_side; k < rh.first_side + rh.side_count; ++k) {
+        const RecordedSide& rs = paths.sides[k];
+        if (rs.kind == RecordedSide::kInner) {
+          const Rgb indirect = m.absorption * m.translucent * lighting.average_reflectivity *
+                               lighting.ambient_at(rs.position, rs.ns) * rs.w;
+          light += indirect;
+          if (primary) out[kIndirect] += indirect;
+          continue;
+        }
+        Rgb direct(0.0f);
+        if (!rs.r.is_black()) {
+          direct = lighting.lights.direct_lambert(rs.position, rs.ng, rs.ns, rs.r, rs.u_select, rs.u_light, false, 1.0f, counts,
+                                                  shadow_memo ? shadow_memo + k * memo_slots : nullptr);
+        }
+        Rgb indirect = rs.r_ambient * lighting.ambient_at(rs.position, rs.ng) * rs.w;
+        if (lighting.vpls && !rs.r.is_black())
+          indirect += expanded_direct(lighting, rs.position, rs.ng, rs.ns, rs.r,
+                                      obscurance_element(pixel, sample, rh.depth, rs.side), counts);
+        light += direct + indirect;
+        if (primary) {
+          out[kDirect] += direct;
+          out[kIndirect] += indirect;
+          if (rs.side == 0) {
+            out[kDiffuse] += rs.r;
+            out[kObscurance] += rs.w;
+          }
+        }
+      }
+      out[kFinal] += rh.throughput * light;
+      if (!primary) out[kSpecular] += rh.throughput * light;
+    }
   }
 }
 

@@ -15,6 +15,7 @@ struct RayCounts {
   uint64_t specular = 0;    // mirror and glass continuation rays (obscurance integrator)
   uint64_t bounce = 0;      // path-tracer continuation rays
   uint64_t sparse_lookups = 0;  // first-hit W taken from the sparse cache (--sparse), no rays traced
+  uint64_t shadow_remembered = 0;  // shadow rays a light animation answered from an earlier frame, not traced
   // Adaptive obscurances: how many estimates used k batches (k = 1 .. 63; index 64: 64 or more),
   // and the most batches any estimate used. All zero without adaptive sampling.
   static constexpr uint32_t kBatchBins = 65;
@@ -35,6 +36,7 @@ struct RayCounts {
     specular += o.specular;
     bounce += o.bounce;
     sparse_lookups += o.sparse_lookups;
+    shadow_remembered += o.shadow_remembered;
     for (uint32_t k = 0; k < kBatchBins; ++k) adaptive_batches[k] += o.adaptive_batches[k];
     if (o.adaptive_max_batches > adaptive_max_batches) adaptive_max_batches = o.adaptive_max_batches;
     adaptive_batch_sum += o.adaptive_batch_sum;
@@ -71,7 +73,7 @@ struct RayCounts {
   }
   nlohmann::json to_json() const {
     return {{"camera", camera}, {"shadow", shadow}, {"obscurance", obscurance},
-            {"specular", specular}, {"bounce", bounce}, {"total", total()}};
+            {"specular", specular}, {"bounce", bounce}, {"total", total()}, {"shadow_remembered", shadow_remembered}};
   }
 };
 

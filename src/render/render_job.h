@@ -10,6 +10,7 @@
 #include "image/image.h"
 #include "obscurance/ambient.h"
 #include "render/ambient_term.h"
+#include "render/integrator.h"
 #include "render/light_shooting.h"
 #include "render/ray_counts.h"
 #include "render/settings.h"
@@ -37,6 +38,12 @@ float default_dmax(const Bounds3& bounds);
 // The same for a scene, from its shared bounds: for an animation, the union over every frame, so
 // dmax does not change when an object moves outward (Scene::shared_bounds).
 float default_dmax(const Scene& scene);
+
+// What render_image resolves before it traces: the ambient term (light shooting included, its
+// tallies, field and seconds into `result`) and dmax, as the integrator's inputs, which point into
+// `result` and `lights` (both must outlive them).
+IntegratorInputs resolve_integrator_inputs(const RayScene& scene, const LightSet& lights, const RenderSettings& render,
+                                           const ObscuranceSettings& obscurance, RenderResult& result);
 
 // Renders `scene` from `camera`. `progress` may be null; if its cancel flag is set the job stops
 // and throws Cancelled. With obscurance.sparse a cache pass over the pixel-centre hits comes

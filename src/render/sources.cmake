@@ -2,7 +2,11 @@ list(APPEND OBSCURA_SOURCES
   src/render/ambient_field.cpp
   src/render/ambient_term.cpp
   src/render/ao_integrator.cpp
+  src/render/frame_renderer.cpp
+  src/render/image_tiles.cpp
+  src/render/independent_frames.cpp
   src/render/integrator.cpp
+  src/render/light_animation_reuse.cpp
   src/render/light_set.cpp
   src/render/light_shooting.cpp
   src/render/obscurance_integrator.cpp

@@ -246,16 +246,49 @@ Scene cornell_moving() {
   return s;
 }
 
+// A light animation (camera and objects still, dissertation 7.3) in the mixed kitchen: a small
+// point lamp circles the vase above the table once in 2 s at 24 fps (frames 0 to 48), while the
+// ceiling lamp dims to a third. Mirrors, glass and wax show that specular paths and inner
+// obscurances are relit too.
+Scene kitchen_lamp() {
+  Scene s = kitchen("mixed");
+  s.point_lights.push_back({{0.35f, 1.15f, 0.6f}, Rgb(0.6f, 0.5f, 0.35f), "candle"});
+  Animation a;
+  a.fps = 24;
+  a.first_frame = 0;
+  a.last_frame = 48;
+  PointLightTracks candle;
+  candle.light = 0;
+  for (int f = 0; f <= 48; f += 4) {
+    const double angle = 2 * kPi * f / 48;
+    candle.position.times.push_back(f);
+    candle.position.values.push_back({static_cast<float>(-0.1 + 0.45 * std::cos(angle)), 1.15f,
+                                      static_cast<float>(0.6 + 0.3 * std::sin(angle))});
+  }
+  a.point_lights.push_back(std::move(candle));
+  EmissionTrack dim;
+  for (size_t o = 0; o < s.objects.size(); ++o)
+    if (s.objects[o].name == "lamp") dim.object = o;
+  const Rgb full = s.materials[s.objects[dim.object].material].emission;
+  dim.emission.times = {0, 48};
+  dim.emission.values = {{full.r, full.g, full.b}, {full.r / 3, full.g / 3, full.b / 3}};
+  a.emissions.push_back(std::move(dim));
+  a.object_node.resize(s.objects.size());
+  s.animation = std::move(a);
+  return s;
+}
+
 }  // namespace
 
 std::vector<std::string> demo_scene_names() {
   return {"kitchen-vase", "kitchen-vase-mirror", "kitchen-vase-glass", "kitchen-vase-wax", "kitchen-vase-mixed",
-          "plant",        "cornell-aimed",       "cornell-moving"};
+          "plant",        "cornell-aimed",       "cornell-moving", "kitchen-vase-lamp"};
 }
 
 std::optional<Scene> make_demo_scene(const std::string& name) {
   std::optional<Scene> scene;
   if (name == "kitchen-vase") scene = kitchen("");
+  else if (name == "kitchen-vase-lamp") scene = kitchen_lamp();
   else if (name.rfind("kitchen-vase-", 0) == 0) {
     const std::string variant = name.substr(13);
     if (variant == "mirror" || variant == "glass" || variant == "wax" || variant == "mixed") scene = kitchen(variant);
