@@ -173,4 +173,54 @@ TEST_F(AnimateCli, BadInputFailsBeforeAnyWork) {
     EXPECT_TRUE(entry.is_directory()) << "no output: " << entry.path();
 }
 
+// --reuse obscurance on a light animation (the default there): the frames are still `render
+// --frame N`'s byte for byte, later frames trace shadow rays only, and the stats say so.
+TEST_F(AnimateCli, LightAnimationReuseKeepsTheFramesOfRender) {
+  const Result r = run("animate builtin:kitchen-vase-lamp --frames 10:12" + kSmall + "-o " + path("l_####.png") +
+                       " --stats-json " + path("l.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("--reuse obscurance"), std::string::npos) << r.output;
+  for (int frame : {10, 12}) {
+    const Result s = run("render builtin:kitchen-vase-lamp --frame " + std::to_string(frame) + kSmall + "-o " +
+                         path("r.png"));
+    ASSERT_EQ(s.exit_code, 0) << s.output;
+    EXPECT_EQ(bytes(path("l_00" + std::to_string(frame) + ".png")), bytes(path("r.png"))) << "frame " << frame;
+  }
+  const nlohmann::json l = stats("l.json");
+  EXPECT_EQ(l["reuse"], "obscurance");
+  const nlohmann::json& later = l["per_frame"][1];
+  EXPECT_EQ(later["rays"]["camera"], 0);
+  EXPECT_EQ(later["rays"]["obscurance"], 0);
+  EXPECT_GT(later["rays"]["shadow"], 0);
+  EXPECT_EQ(later["native_spp_mean"], 0.0);
+  EXPECT_EQ(later["reused_spp_mean"], 2.0);
+  EXPECT_GT(later["peak_cache_bytes"], 0);
+}
+
+// Where objects move the default falls back to independent frames and says why; asking for the
+// reuse there is an error naming the moving object, before any frame.
+TEST_F(AnimateCli, ReuseThatDoesNotApplyFallsBackOrFails) {
+  const Result fallback = run("animate builtin:cornell-moving --frames 0:0" + kSmall + "-o " + path("m_####.png") +
+                              " --stats-json " + path("m.json"));
+  ASSERT_EQ(fallback.exit_code, 0) << fallback.output;
+  EXPECT_NE(fallback.output.find("'ball' moves"), std::string::npos) << fallback.output;
+  EXPECT_EQ(stats("m.json")["reuse"], "none");
+
+  const Result refused = run("animate builtin:cornell-moving --reuse obscurance --frames 0:0" + kSmall + "-o " +
+                             path("x_####.png"));
+  EXPECT_NE(refused.exit_code, 0);
+  EXPECT_NE(refused.output.find("--reuse"), std::string::npos) << refused.output;
+  EXPECT_NE(refused.output.find("'ball' moves"), std::string::npos) << refused.output;
+  EXPECT_FALSE(fs::exists(path("x_0000.png")));
+
+  const Result unknown = run("animate builtin:kitchen-vase-lamp --reuse sometimes" + kSmall + "-o " + path("y_####.png"));
+  EXPECT_NE(unknown.exit_code, 0);
+  EXPECT_NE(unknown.output.find("--reuse"), std::string::npos) << unknown.output;
+
+  const Result pathtrace = run("animate builtin:kitchen-vase-lamp --integrator pathtrace --reuse obscurance --frames 0:0" +
+                               kSmall + "-o " + path("z_####.png"));
+  EXPECT_NE(pathtrace.exit_code, 0);
+  EXPECT_NE(pathtrace.output.find("pathtrace"), std::string::npos) << pathtrace.output;
+}
+
 }  // namespace
