@@ -3,7 +3,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
-#include <stdexcept>
 
 #include "core/error.h"
 
@@ -206,27 +205,6 @@ RayScene::RayScene(const EmbreeDevice& device, const Scene& scene, const RayScen
   packet_streams_ = dynamic_.empty() && scene.triangle_count() <= kPacketStreamTriangles;
   native_packets16_ = rtcGetDeviceProperty(device.handle(), RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED) != 0;
   build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-RayScene::RayScene(const RayScene& geometry, const Scene& lit)
-    : scene_(lit),
-      handle_(geometry.handle_),
-      bounds_(geometry.bounds_),
-      packet_streams_(geometry.packet_streams_),
-      native_packets16_(geometry.native_packets16_),
-      device_(geometry.device_) {
-  if (geometry.has_dynamic_objects()) throw std::invalid_argument("a relit ray scene needs a scene without dynamic objects");
-  const Scene& g = geometry.scene_;
-  bool same = g.objects.size() == lit.objects.size();
-  for (size_t o = 0; same && o < g.objects.size(); ++o) {
-    const TriangleMesh &a = g.objects[o].mesh, &b = lit.objects[o].mesh;
-    same = g.objects[o].material == lit.objects[o].material && a.indices == b.indices &&
-           a.positions.size() == b.positions.size() &&
-           std::memcmp(a.positions.data(), b.positions.data(), a.positions.size() * sizeof(Vec3)) == 0;
-  }
-  if (!same) throw std::invalid_argument("a relit ray scene needs the geometry it views, unchanged");
-  // The alpha-cut filters keep pointing into `geometry`'s tables, which is why it must outlive us.
-  rtcRetainScene(handle_);
 }
 
 void RayScene::set_transform(uint32_t object, const Transform& rest_to_world) {

@@ -54,11 +54,6 @@ class RayScene {
   // Compiles `scene`; keeps a reference to it (the scene must outlive this object). Throws
   // InputError for a dynamic object index out of range or named twice.
   RayScene(const EmbreeDevice& device, const Scene& scene, const RaySceneOptions& options = {});
-  // A view of `geometry`'s BVH whose materials and lights are `lit`'s, for the frames of an
-  // animation where only lights and emissions change (the BVH is not rebuilt). `lit` must hold
-  // the same meshes (throws std::invalid_argument otherwise: positions compared exactly);
-  // `geometry` must have no dynamic objects and outlive the view.
-  RayScene(const RayScene& geometry, const Scene& lit);
   ~RayScene();
   RayScene(const RayScene&) = delete;
   RayScene& operator=(const RayScene&) = delete;

@@ -40,8 +40,10 @@ class LightAnimationReuse final : public FrameRenderer {
 
   FrameRender render(int frame, Progress* progress) override {
     const auto start = std::chrono::steady_clock::now();
-    const Scene posed = scene_at_frame(in_.scene, frame);
-    const RayScene lit(geometry_, posed);
+    // The frame's lights and emissions, written over the one copy of the scene the BVH was built
+    // from: the meshes stay as they are, and nothing the recording reads (lobes) changes.
+    pose_camera_and_lights(in_.scene, frame, geometry_scene_);
+    const RayScene& lit = geometry_;
     const LightSet lights(lit);
     FrameRender out;
     RenderResult& result = out.result;
@@ -146,9 +148,9 @@ class LightAnimationReuse final : public FrameRenderer {
   }
 
   FrameRendererInputs in_;
-  Scene geometry_scene_;
+  Scene geometry_scene_;      // the still geometry; its lights and emissions are the current frame's
   RayScene geometry_;
-  LightSet geometry_lights_;  // what the recording integrator is built with; frames bring their own
+  LightSet geometry_lights_;  // what the recording integrator is built with (unused by it); frames bring their own
   Camera camera_;
   ImageTiles tiles_;
   std::unique_ptr<ObscuranceIntegrator> recording_;  // set once recorded_ is complete

@@ -16,19 +16,29 @@ std::string frame_text(double frame) {
   return buf;
 }
 
-}  // namespace
-
-Scene scene_at_frame(const Scene& scene, double frame) {
+const Animation& checked_animation(const Scene& scene, double frame) {
   if (!scene.animation) throw InputError(scene.source, "", "--frame needs an animated scene; this one has no animation");
   const Animation& a = *scene.animation;
   if (!std::isfinite(frame) || !a.contains(frame))
     throw InputError(scene.source, "",
                      "frame " + frame_text(frame) + " is outside the animation's frames " + std::to_string(a.first_frame) +
                          " to " + std::to_string(a.last_frame));
+  return a;
+}
+
+}  // namespace
+
+Scene scene_at_frame(const Scene& scene, double frame) {
+  const Animation& a = checked_animation(scene, frame);
   Scene out = scene;
   for (size_t i = 0; i < out.objects.size(); ++i)
     if (a.moves(i)) out.objects[i].mesh.apply(a.object_motion(i, frame));
+  pose_camera_and_lights(scene, frame, out);
+  return out;
+}
 
+void pose_camera_and_lights(const Scene& scene, double frame, Scene& out) {
+  const Animation& a = checked_animation(scene, frame);
   if (!a.camera.empty()) {
     Camera c = out.camera ? *out.camera : frame_bounds(scene.bounds());
     if (!a.camera.position.empty()) c.position = a.camera.position.at(frame);
@@ -49,7 +59,6 @@ Scene scene_at_frame(const Scene& scene, double frame) {
   }
   for (const EmissionTrack& t : a.emissions)
     out.materials[out.objects[t.object].material].emission = rgb(max(t.emission.at(frame), Vec3(0, 0, 0)));
-  return out;
 }
 
 Bounds3 animation_world_bounds(const Scene& scene) {

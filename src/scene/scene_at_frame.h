@@ -12,6 +12,11 @@ namespace obscura {
 // Throws InputError naming the scene when it has no animation or `frame` is outside its range.
 Scene scene_at_frame(const Scene& scene, double frame);
 
+// scene_at_frame's camera, lights and emissions alone, written over `out` (a copy of `scene`, or
+// of one of its frames: same lights and materials), its meshes left as they are: what a light
+// animation changes per frame without copying the geometry. Throws as scene_at_frame does.
+void pose_camera_and_lights(const Scene& scene, double frame, Scene& out);
+
 // The union of the world bounds of the rest pose and of every integer frame of the animation,
 // from the transformed vertices (exact, unlike transformed corners of the rest bounds); the
 // rest bounds for a static scene. Costs frames x moving vertices.
