@@ -24,6 +24,11 @@ class PinholeCamera {
   }
   // `x`, `y` in pixels from the top-left corner of the image (continuous).
   Ray generate(float x, float y) const { return Ray{origin_, normalize(corner_ + right_ * x + down_ * y)}; }
+  // The image plane at unit distance: direction to the top-left corner, and one pixel right and down
+  // (for reprojection, render/reprojection.h).
+  Vec3 corner() const { return corner_; }
+  Vec3 right() const { return right_; }
+  Vec3 down() const { return down_; }
 
  private:
   Vec3 origin_, corner_, right_, down_;

@@ -14,6 +14,7 @@ struct RayCounts {
   uint64_t obscurance = 0;  // dmax-limited obscurance / AO rays
   uint64_t specular = 0;    // mirror and glass continuation rays (obscurance integrator)
   uint64_t bounce = 0;      // path-tracer continuation rays
+  uint64_t reprojection = 0;  // visibility of a hit from another frame's eye (render/reprojection.h)
   uint64_t sparse_lookups = 0;  // first-hit W taken from the sparse cache (--sparse), no rays traced
   // Adaptive obscurances: how many estimates used k batches (k = 1 .. 63; index 64: 64 or more),
   // and the most batches any estimate used. All zero without adaptive sampling.
@@ -27,13 +28,14 @@ struct RayCounts {
     if (k > adaptive_max_batches) adaptive_max_batches = k;
   }
 
-  uint64_t total() const { return camera + shadow + obscurance + specular + bounce; }
+  uint64_t total() const { return camera + shadow + obscurance + specular + bounce + reprojection; }
   RayCounts& operator+=(const RayCounts& o) {
     camera += o.camera;
     shadow += o.shadow;
     obscurance += o.obscurance;
     specular += o.specular;
     bounce += o.bounce;
+    reprojection += o.reprojection;
     sparse_lookups += o.sparse_lookups;
     for (uint32_t k = 0; k < kBatchBins; ++k) adaptive_batches[k] += o.adaptive_batches[k];
     if (o.adaptive_max_batches > adaptive_max_batches) adaptive_max_batches = o.adaptive_max_batches;
@@ -71,7 +73,7 @@ struct RayCounts {
   }
   nlohmann::json to_json() const {
     return {{"camera", camera}, {"shadow", shadow}, {"obscurance", obscurance},
-            {"specular", specular}, {"bounce", bounce}, {"total", total()}};
+            {"specular", specular}, {"bounce", bounce}, {"reprojection", reprojection}, {"total", total()}};
   }
 };
 

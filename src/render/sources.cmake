@@ -9,6 +9,7 @@ list(APPEND OBSCURA_SOURCES
   src/render/path_tracer.cpp
   src/render/primary_hits.cpp
   src/render/render_job.cpp
+  src/render/reprojection.cpp
   src/render/settings.cpp
   src/render/pixel_obscurance_cache.cpp
   src/render/sparse_obscurance.cpp
