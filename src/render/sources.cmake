@@ -1,6 +1,7 @@
 list(APPEND OBSCURA_SOURCES
   src/render/ambient_field.cpp
   src/render/ambient_term.cpp
+  src/render/camera_obscurance_reuse.cpp
   src/render/ao_integrator.cpp
   src/render/integrator.cpp
   src/render/light_set.cpp
