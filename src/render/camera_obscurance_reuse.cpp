@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "accel/ray_scene.h"
+#include "accel/ray_stream.h"
 #include "core/error.h"
 #include "render/ambient_term.h"
 #include "render/integrator.h"
@@ -200,6 +201,11 @@ class CameraObscuranceReuse final : public FrameRenderer {
     const uint32_t tiles_x = (render.width + kTileSize - 1) / kTileSize;
     const uint32_t tiles_y = (render.height + kTileSize - 1) / kTileSize;
     std::mutex merge;
+    auto add = [ch](FrameBuffers& to, uint64_t p, const int64_t* f) {
+      std::atomic<int64_t>* s = &to.diffuse[p * ch];
+      for (size_t c = 0; c < ch; ++c)
+        if (f[c]) s[c].fetch_add(f[c], std::memory_order_relaxed);
+    };
     auto render_tile = [&](uint32_t tile) {
       if (progress && progress->cancel.load(std::memory_order_relaxed)) return;
       const uint32_t x0 = (tile % tiles_x) * kTileSize, y0 = (tile / tiles_x) * kTileSize;
@@ -209,27 +215,40 @@ class CameraObscuranceReuse final : public FrameRenderer {
       uint64_t dropped = 0;
       std::vector<CameraSample> batch;
       std::vector<Rgb> value;
-      std::vector<int64_t> fixed(ch);
+      std::vector<int64_t> fixed;  // per sample x channel
+      RayStream first_hits;
+      OcclusionStream visibility;
+      std::vector<uint32_t> landing;  // per reprojection ray (its tag): sample x eyes + eye, then the target pixel
       auto flush = [&] {
         value.assign(batch.size() * aov_count, Rgb(0.0f));
         integrator.trace_many(batch.data(), batch.size(), value.data(), rays);
+        // The first hits again (the integrator keeps them to itself), the batch's camera rays as
+        // one coherent stream: which surface each sample saw, and from where.
+        first_hits.clear();
+        for (const CameraSample& cs : batch) first_hits.push(cs.ray);
+        scene_->intersect(first_hits, true);
+        rays.camera += batch.size();
+        fixed.assign(batch.size() * ch, 0);
+        visibility.clear();
+        landing.clear();
         for (size_t i = 0; i < batch.size(); ++i) {
           const Rgb* v = &value[i * aov_count];
           bool finite = true;
           for (size_t a = 0; a < aov_count; ++a)
-            finite = finite && v[a].is_finite() && std::max({std::abs(v[a].r), std::abs(v[a].g), std::abs(v[a].b)}) <
-                                                       kMaxSampleValue;
+            finite = finite && v[a].is_finite() &&
+                     std::max({std::abs(v[a].r), std::abs(v[a].g), std::abs(v[a].b)}) < kMaxSampleValue;
           if (!finite) {
             ++dropped;
             continue;
           }
           const uint64_t pixel = batch[i].pixel;
-          // The first hit again (the integrator keeps it to itself): which surface, seen from where.
           Hit hit;
-          ++rays.camera;
-          const bool diffuse = scene_->intersect(batch[i].ray, &hit) &&
-                               reusable(scene_->material(scene_->surface(batch[i].ray, hit).material));
-          if (!diffuse) {
+          std::optional<SurfacePoint> sp;
+          if (first_hits.hit(i, &hit)) {
+            sp = scene_->surface(batch[i].ray, hit);
+            if (!reusable(scene_->material(sp->material))) sp.reset();
+          }
+          if (!sp) {
             if (own) {
               float* s = &own->other[pixel * ch];
               for (size_t a = 0; a < aov_count; ++a) {
@@ -241,29 +260,36 @@ class CameraObscuranceReuse final : public FrameRenderer {
             }
             continue;
           }
+          int64_t* f = &fixed[i * ch];
           for (size_t a = 0; a < aov_count; ++a) {
-            fixed[3 * a] = std::llround(double(v[a].r) * kFixedScale);
-            fixed[3 * a + 1] = std::llround(double(v[a].g) * kFixedScale);
-            fixed[3 * a + 2] = std::llround(double(v[a].b) * kFixedScale);
+            f[3 * a] = std::llround(double(v[a].r) * kFixedScale);
+            f[3 * a + 1] = std::llround(double(v[a].g) * kFixedScale);
+            f[3 * a + 2] = std::llround(double(v[a].b) * kFixedScale);
           }
-          auto add = [&](FrameBuffers& to, uint64_t p) {
-            std::atomic<int64_t>* s = &to.diffuse[p * ch];
-            for (size_t c = 0; c < ch; ++c)
-              if (fixed[c]) s[c].fetch_add(fixed[c], std::memory_order_relaxed);
-          };
           if (own) {
-            add(*own, pixel);
+            add(*own, pixel, f);
             ++own->native_diffuse[pixel];
           }
-          if (eyes.empty()) continue;
-          const SurfacePoint sp = scene_->surface(batch[i].ray, hit);
           for (size_t t = 0; t < eyes.size(); ++t) {
-            const std::optional<uint32_t> to =
-                reproject(*scene_, eyes[t], sp.position, sp.geometric_normal, rays.reprojection);
+            const std::optional<uint32_t> to = facing_pixel(eyes[t], sp->position, sp->geometric_normal);
             if (!to) continue;
-            add(*targets[t], *to);
-            targets[t]->reused[*to].fetch_add(1, std::memory_order_relaxed);
+            visibility.push(eye_ray(sp->position, sp->geometric_normal, eyes[t].eye()),
+                            uint32_t(landing.size() / 2));
+            landing.push_back(uint32_t(i * eyes.size() + t));
+            landing.push_back(*to);
           }
+        }
+        // Reprojection rays towards one eye from neighbouring pixels' hits: Embree packets.
+        if (visibility.size()) {
+          scene_->occluded(visibility);
+          rays.reprojection += visibility.size();
+          visibility.for_each([&](uint32_t tag, bool occluded) {
+            if (occluded) return;
+            const uint32_t which = landing[2 * tag], to = landing[2 * tag + 1];
+            FrameBuffers& target = *targets[which % eyes.size()];
+            add(target, to, &fixed[(which / eyes.size()) * ch]);
+            target.reused[to].fetch_add(1, std::memory_order_relaxed);
+          });
         }
         batch.clear();
       };

@@ -38,13 +38,19 @@ bool eye_sees(const RayScene& scene, Vec3 p, Vec3 ng, Vec3 eye) {
   const Vec3 to_eye = eye - p;
   // The other side of the surface (a two-sided wall seen from behind) is another radiance.
   if (!(dot(ng, to_eye) > 0)) return false;
-  return !scene.occluded(spawn_ray_to(p, ng, eye));
+  return !scene.occluded(eye_ray(p, ng, eye));
+}
+
+std::optional<uint32_t> facing_pixel(const CameraProjection& to, Vec3 p, Vec3 ng) {
+  const std::optional<uint32_t> pixel = to.pixel_of(p);
+  if (!pixel || !(dot(ng, to.eye() - p) > 0)) return std::nullopt;  // a back-facing eye sees another radiance
+  return pixel;
 }
 
 std::optional<uint32_t> reproject(const RayScene& scene, const CameraProjection& to, Vec3 p, Vec3 ng,
                                   uint64_t& shadow_rays) {
-  const std::optional<uint32_t> pixel = to.pixel_of(p);
-  if (!pixel || !(dot(ng, to.eye() - p) > 0)) return std::nullopt;  // no ray for a back-facing eye
+  const std::optional<uint32_t> pixel = facing_pixel(to, p, ng);
+  if (!pixel) return std::nullopt;  // no ray for a back-facing eye
   ++shadow_rays;
   return eye_sees(scene, p, ng, to.eye()) ? pixel : std::nullopt;
 }

@@ -39,6 +39,11 @@ class CameraProjection {
 // every ray leaving a surface is, spawn_ray_to) reaching it unblocked.
 bool eye_sees(const RayScene& scene, Vec3 p, Vec3 ng, Vec3 eye);
 
+// Where the hit lands in `to` if `to`'s eye is on the side `ng` faces, without the visibility
+// ray; that ray is eye_ray(p, ng, to.eye()), for callers that trace many as one stream.
+std::optional<uint32_t> facing_pixel(const CameraProjection& to, Vec3 p, Vec3 ng);
+inline Ray eye_ray(Vec3 p, Vec3 ng, Vec3 eye) { return spawn_ray_to(p, ng, eye); }
+
 // The pixel of `to` that a hit (`p`, `ng` facing the eye that found it) is reprojected to: in
 // front of the eye, inside the image and visible (eye_sees), else nullopt. `shadow_rays` counts
 // the visibility rays traced (0 or 1).
