@@ -61,9 +61,9 @@ struct FrameBuffers {
   std::vector<std::atomic<int64_t>> diffuse;  // reusable samples, native and reused, fixed point, per channel
   std::vector<uint32_t> native_other, native_diffuse;  // native samples per pixel, written by the pixel's tile
   std::vector<std::atomic<uint32_t>> reused;           // reused samples landed per pixel
-  RayCounts rays;        // traced for this frame's eye and reprojected out of it
-  double seconds = 0;    // of tracing them
-  uint64_t dropped = 0;  // native samples with a NaN or infinite value
+  RayCounts rays;                                      // traced for this frame's eye and reprojected out of it
+  double seconds = 0;                                  // of tracing them
+  uint64_t dropped = 0;                                // native samples with a NaN or infinite value
 
   size_t bytes() const {
     return other.size() * sizeof(float) + diffuse.size() * sizeof(int64_t) +
@@ -164,7 +164,8 @@ class CameraObscuranceReuse final : public FrameRenderer {
       const Scene posed = scene_at_frame(in_.scene, frame);
       if (posed.camera) c = *posed.camera;
     }
-    if (cameras_.size() > 4 * in_.reuse_frames + 4) cameras_.erase(cameras_.begin());  // only the group's are asked again
+    if (cameras_.size() > 4 * in_.reuse_frames + 4)
+      cameras_.erase(cameras_.begin());  // only the group's are asked again
     return cameras_.emplace(frame, c).first->second;
   }
 
@@ -273,8 +274,7 @@ class CameraObscuranceReuse final : public FrameRenderer {
           for (size_t t = 0; t < eyes.size(); ++t) {
             const std::optional<uint32_t> to = facing_pixel(eyes[t], sp->position, sp->geometric_normal);
             if (!to) continue;
-            visibility.push(eye_ray(sp->position, sp->geometric_normal, eyes[t].eye()),
-                            uint32_t(landing.size() / 2));
+            visibility.push(eye_ray(sp->position, sp->geometric_normal, eyes[t].eye()), uint32_t(landing.size() / 2));
             landing.push_back(uint32_t(i * eyes.size() + t));
             landing.push_back(*to);
           }
@@ -318,9 +318,10 @@ class CameraObscuranceReuse final : public FrameRenderer {
     };
     tbb::task_arena arena(base.threads > 0 ? static_cast<int>(base.threads) : tbb::task_arena::automatic);
     arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<uint32_t>(0, tiles_x * tiles_y, 1), [&](const tbb::blocked_range<uint32_t>& r) {
-        for (uint32_t t = r.begin(); t != r.end(); ++t) render_tile(t);
-      });
+      tbb::parallel_for(tbb::blocked_range<uint32_t>(0, tiles_x * tiles_y, 1),
+                        [&](const tbb::blocked_range<uint32_t>& r) {
+                          for (uint32_t t = r.begin(); t != r.end(); ++t) render_tile(t);
+                        });
     });
     if (progress && progress->cancel) {
       // Half-splatted buffers: start the group again on the next call.
@@ -356,12 +357,14 @@ class CameraObscuranceReuse final : public FrameRenderer {
       if (native == 0) continue;
       const double inv_native = 1.0 / native;
       const double diffuse_weight =
-          b.native_diffuse[p] ? inv_native * b.native_diffuse[p] / (double(b.native_diffuse[p] + reused) * kFixedScale) : 0;
+          b.native_diffuse[p] ? inv_native * b.native_diffuse[p] / (double(b.native_diffuse[p] + reused) * kFixedScale)
+                              : 0;
       const uint32_t x = uint32_t(p % in_.render.width), y = uint32_t(p / in_.render.width);
       for (size_t a = 0; a < aov_count; ++a) {
         float c[3];
         for (int k = 0; k < 3; ++k)
-          c[k] = float(b.other[p * ch + 3 * a + k] * inv_native + double(b.diffuse[p * ch + 3 * a + k].load()) * diffuse_weight);
+          c[k] = float(b.other[p * ch + 3 * a + k] * inv_native +
+                       double(b.diffuse[p * ch + 3 * a + k].load()) * diffuse_weight);
         result.image.at(int(a), x, y) = Rgb(c[0], c[1], c[2]);
       }
     }
@@ -379,9 +382,9 @@ class CameraObscuranceReuse final : public FrameRenderer {
   bool vpls_ = false;
   double setup_seconds_ = 0;
   size_t pixels_ = 0;
-  std::map<int, Camera> cameras_;  // of recent frames (scene_at_frame copies the scene)
+  std::map<int, Camera> cameras_;                         // of recent frames (scene_at_frame copies the scene)
   std::map<int, std::unique_ptr<FrameBuffers>> buffers_;  // the frames of the active group still to be made
-  int traced_up_to_ = INT_MIN;                           // frames up to this one have been traced
+  int traced_up_to_ = INT_MIN;                            // frames up to this one have been traced
   int last_asked_ = INT_MIN;
   size_t peak_bytes_ = 0;  // of buffers_, since the frame being made was asked
 };

@@ -2,6 +2,8 @@
 // frames independent of the thread count and of which frames were asked before; a still camera
 // gives the independent render's mean; reuse lowers the error against a converged frame; moving
 // objects or lights are refused by name.
+#include "render/camera_obscurance_reuse.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,7 +12,6 @@
 #include "accel/embree_device.h"
 #include "accel/ray_scene.h"
 #include "core/error.h"
-#include "render/camera_obscurance_reuse.h"
 #include "render/render_job.h"
 #include "scene/scene_at_frame.h"
 #include "scene/scene_loader.h"
@@ -181,8 +182,8 @@ TEST(CameraObscuranceReuse, ReuseLowersTheErrorOfADiffuseFrame) {
 TEST(CameraObscuranceReuse, MovingObjectsLightsAndOtherIntegratorsAreRefused) {
   EmbreeDevice device;
   const Scene moving = load_scene("builtin:cornell-moving");
-  FrameRendererInputs in{device, moving, *moving.camera, small(2, 0), {}, 2, moving.animation->first_frame,
-                         moving.animation->last_frame};
+  FrameRendererInputs in{
+      device, moving, *moving.camera, small(2, 0), {}, 2, moving.animation->first_frame, moving.animation->last_frame};
   ASSERT_TRUE(camera_obscurance_reuse_refusal(in));
   EXPECT_NE(camera_obscurance_reuse_refusal(in)->find("moves"), std::string::npos);
   try {

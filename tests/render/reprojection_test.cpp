@@ -1,6 +1,8 @@
 // Reprojection (render/reprojection.h): a point lands in the pixel a hand computation gives,
 // points behind the eye or outside the image are refused, a wall between a hit and the other eye
 // hides it, and every camera ray's hit projects back to where the ray was generated.
+#include "render/reprojection.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,7 +11,6 @@
 #include "accel/ray_scene.h"
 #include "geometry/primitives.h"
 #include "render/pinhole_camera.h"
-#include "render/reprojection.h"
 #include "sampling/hash.h"
 #include "scene/scene_loader.h"
 
@@ -46,7 +47,7 @@ TEST(Reprojection, KnownPointLandsInTheHandComputedPixel) {
 
 TEST(Reprojection, PointsBehindTheEyeOrOutsideTheImageAreRefused) {
   const CameraProjection camera(looking_down_minus_z(), 200, 100);
-  EXPECT_FALSE(camera.project({0, 0, 1}));    // behind
+  EXPECT_FALSE(camera.project({0, 0, 1}));     // behind
   EXPECT_FALSE(camera.project({0.1f, 0, 0}));  // in the eye's plane
   EXPECT_FALSE(camera.pixel_of({0, 0, 1}));
   // x = 100 + 3 / 0.02 = 250 > 200: projects, but outside.
