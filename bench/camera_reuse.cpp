@@ -52,6 +52,7 @@ struct Options {
   std::vector<uint32_t> independent_spp = {1, 2, 4, 8};
   std::vector<uint32_t> n = {3};  // --reuse-frames values, one reuse run each
   std::string png;
+  bool time_only = false;  // --time-only: the reuse runs' time, no references or independent frames
 };
 
 std::vector<uint32_t> parse_list(const char* s) {
@@ -93,6 +94,8 @@ Options parse(int argc, char** argv) {
       o.threads = uint32_t(std::atoi(value()));
     else if (a == "--png")
       o.png = value();
+    else if (a == "--time-only")
+      o.time_only = true;
     else {
       std::fprintf(stderr, "obscura_camera_reuse: unknown option %s\n", a.c_str());
       std::exit(2);
@@ -205,6 +208,7 @@ int main(int argc, char** argv) {
   std::vector<Reference> refs;
   const auto ref_start = Clock::now();
   for (int base : {o.frames / 4, o.frames / 2, 3 * o.frames / 4}) {
+    if (o.time_only) break;
     for (int f : {base, base + 1}) {
       RenderSettings r = render;
       r.spp = std::max(1u, o.reference_spp / 2);
@@ -256,6 +260,11 @@ int main(int argc, char** argv) {
       peak = std::max(peak, fr.reuse.peak_cache_bytes);
       reused.push_back(std::move(fr.result.image.layers[0]));
     }
+    if (o.time_only) {
+      std::printf("reuse n=%u spp=%u: %.2f s (%.3f s/frame), rays %.1fM (reprojection %.1fM)\n", n, o.spp, since(start),
+                  since(start) / o.frames, rays_total * 1e-6, reprojection_rays * 1e-6);
+      continue;
+    }
     const Score reuse = score(reused, refs, since(start));
     std::printf(
         "reuse n=%u spp=%u: %.1f s (%.3f s/frame), RMSE %.5f, flicker screen %.5f surface %.5f, reused/native "
@@ -265,6 +274,8 @@ int main(int argc, char** argv) {
     reuse_scores.push_back(reuse);
     reuse_frames.push_back(std::move(reused));
   }
+
+  if (o.time_only) return 0;
 
   // Independent frames.
   std::vector<Score> independent;

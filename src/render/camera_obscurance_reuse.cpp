@@ -65,6 +65,16 @@ struct FrameBuffers {
   double seconds = 0;                                  // of tracing them
   uint64_t dropped = 0;                                // native samples with a NaN or infinite value
 
+  void clear() {
+    std::fill(other.begin(), other.end(), 0.0f);
+    for (auto& d : diffuse) d.store(0, std::memory_order_relaxed);
+    std::fill(native_other.begin(), native_other.end(), 0);
+    std::fill(native_diffuse.begin(), native_diffuse.end(), 0);
+    for (auto& r : reused) r.store(0, std::memory_order_relaxed);
+    rays = RayCounts();
+    seconds = 0;
+    dropped = 0;
+  }
   size_t bytes() const {
     return other.size() * sizeof(float) + diffuse.size() * sizeof(int64_t) +
            (native_other.size() + native_diffuse.size() + reused.size()) * sizeof(uint32_t);
@@ -96,7 +106,7 @@ class CameraObscuranceReuse final : public FrameRenderer {
                            std::to_string(in_.first_frame) + " to " + std::to_string(in_.last_frame));
     last_asked_ = frame;
     // Frames before this one are done or skipped: nothing reads their buffers again.
-    while (!buffers_.empty() && buffers_.begin()->first < frame) buffers_.erase(buffers_.begin());
+    while (!buffers_.empty() && buffers_.begin()->first < frame) release(buffers_.begin());
     peak_bytes_ = current_bytes();
     const int n = int(in_.reuse_frames);
     const int lo = std::max(in_.first_frame, frame - n), hi = std::min(in_.last_frame, frame + n);
@@ -137,24 +147,37 @@ class CameraObscuranceReuse final : public FrameRenderer {
     out.result.ambient_seconds = setup_seconds_;
     setup_seconds_ = 0;  // the shared setup (scene, ambient term) is paid once, by the first frame made
     out.reuse.peak_cache_bytes = peak_bytes_;
-    buffers_.erase(frame);
+    release(buffers_.find(frame));
     return out;
   }
 
  private:
   size_t channels() const { return aovs_.size() * 3; }
   size_t current_bytes() const {
-    size_t b = 0;
+    size_t b = spare_ ? spare_->bytes() : 0;
     for (const auto& [f, buf] : buffers_) b += buf->bytes();
     return b;
   }
   FrameBuffers& buffers(int frame) {
     auto it = buffers_.find(frame);
     if (it == buffers_.end()) {
-      it = buffers_.emplace(frame, std::make_unique<FrameBuffers>(pixels_, channels())).first;
+      std::unique_ptr<FrameBuffers> b;
+      if (spare_) {
+        b = std::move(spare_);
+        b->clear();
+      } else {
+        b = std::make_unique<FrameBuffers>(pixels_, channels());
+      }
+      it = buffers_.emplace(frame, std::move(b)).first;
       peak_bytes_ = std::max(peak_bytes_, current_bytes());
     }
     return *it->second;
+  }
+  // A finished frame's buffers are kept for the next frame of the group: zeroing them again is
+  // cheaper than fresh pages (a frame at 400 x 300 is 27 MB).
+  void release(std::map<int, std::unique_ptr<FrameBuffers>>::iterator it) {
+    spare_ = std::move(it->second);
+    buffers_.erase(it);
   }
   Camera camera(int frame) {
     auto it = cameras_.find(frame);
@@ -382,9 +405,11 @@ class CameraObscuranceReuse final : public FrameRenderer {
   bool vpls_ = false;
   double setup_seconds_ = 0;
   size_t pixels_ = 0;
-  std::map<int, Camera> cameras_;                         // of recent frames (scene_at_frame copies the scene)
-  std::map<int, std::unique_ptr<FrameBuffers>> buffers_;  // the frames of the active group still to be made
-  int traced_up_to_ = INT_MIN;                            // frames up to this one have been traced
+  std::map<int, Camera> cameras_;  // of recent frames (scene_at_frame copies the scene)
+  std::map<int, std::unique_ptr<FrameBuffers>> buffers_;
+  std::unique_ptr<FrameBuffers>
+      spare_;  // the last released frame's, for the next one  // the frames of the active group still to be made
+  int traced_up_to_ = INT_MIN;  // frames up to this one have been traced
   int last_asked_ = INT_MIN;
   size_t peak_bytes_ = 0;  // of buffers_, since the frame being made was asked
 };

@@ -114,6 +114,24 @@ TEST(CameraObscuranceReuse, FramesAskedAfterARestartEqualAFullRun) {
   EXPECT_THROW(resumed->render(6, nullptr), InputError);  // frames are asked in increasing order
 }
 
+TEST(CameraObscuranceReuse, CancelledFrameIsMadeAgainFromScratch) {
+  const Scene scene = cornell_pan(0.01f);
+  EmbreeDevice device;
+  const auto full = make_camera_obscurance_reuse(inputs(device, scene, small(2, 0), {}, 2));
+  std::vector<Image> frames;
+  for (int f = 0; f <= 3; ++f) frames.push_back(full->render(f, nullptr).result.image);
+  const auto cancelled = make_camera_obscurance_reuse(inputs(device, scene, small(2, 0), {}, 2));
+  EXPECT_TRUE(same_image(cancelled->render(0, nullptr).result.image, frames[0]));
+  Progress progress;
+  progress.cancel = true;
+  EXPECT_THROW(cancelled->render(1, &progress), Cancelled);
+  // The half-made group is dropped: the same frame asked again is the full run's.
+  progress.cancel = false;
+  EXPECT_TRUE(same_image(cancelled->render(1, &progress).result.image, frames[1]));
+  EXPECT_EQ(progress.done, progress.total);
+  EXPECT_TRUE(same_image(cancelled->render(3, nullptr).result.image, frames[3]));
+}
+
 // With every eye the same, frame 2's group (frames 0 .. 4) reprojects every diffuse hit into its
 // own pixel: the frame is the mean of 5 x spp samples per pixel and must have the independent
 // render's expectation. The image mean's standard error: pixels are independent, so
