@@ -90,11 +90,9 @@ class CameraObscuranceReuse final : public FrameRenderer {
     const auto start = Clock::now();
     scene_ = std::make_unique<RayScene>(in_.device, still_);
     lights_ = std::make_unique<LightSet>(*scene_);
-    // Objects and lights are still: one ambient term for the whole animation, as render_image
-    // resolves it (with the animation's seed).
-    ambient_ = resolve_ambient(*scene_, in_.obscurance, in_.render.seed, &lightshot_, &field_);
-    vpls_ = in_.obscurance.expand_direct && lightshot_ && !lightshot_->vpls.empty();
-    if (vpls_) ambient_.ambient_intensity = ambient_beside_vpls(ambient_);
+    // Objects and lights are still: one ambient term (light shooting included) for the whole
+    // animation, resolved as render_image resolves it, with the animation's seed.
+    inputs_.emplace(resolve_integrator_inputs(*scene_, *lights_, in_.render, in_.obscurance, setup_));
     setup_seconds_ = seconds_since(start);
     pixels_ = size_t(in_.render.width) * in_.render.height;
   }
@@ -198,15 +196,8 @@ class CameraObscuranceReuse final : public FrameRenderer {
     const RenderSettings& base = in_.render;
     RenderSettings render = base;
     render.seed = frame_seed(base.seed, g);
-    IntegratorInputs inputs{*scene_,
-                            *lights_,
-                            render,
-                            in_.obscurance,
-                            in_.obscurance.dmax ? *in_.obscurance.dmax : default_dmax(still_),
-                            ambient_.average_reflectivity,
-                            ambient_.ambient_intensity,
-                            vpls_ ? &lightshot_->vpls : nullptr};
-    if (ambient_.source == AmbientSource::kLocal) inputs.ambient_field = field_.get();
+    IntegratorInputs inputs = *inputs_;
+    inputs.render = render;
     const ObscuranceIntegrator integrator(inputs);
     const auto pixel_sampler = make_sampler(render.sampler, render.spp, render.seed);
     const PinholeCamera pinhole(camera(g), render.width, render.height);
@@ -361,11 +352,11 @@ class CameraObscuranceReuse final : public FrameRenderer {
     RenderResult result;
     result.image = Image(int(in_.render.width), int(in_.render.height));
     for (const std::string& name : aovs_) result.image.add_layer(name);
-    result.average_reflectivity = ambient_.average_reflectivity;
-    result.ambient_intensity = ambient_.ambient_intensity;
-    result.ambient_source = ambient_.source;
-    result.lightshot = lightshot_;
-    result.ambient_field = field_;
+    result.average_reflectivity = setup_.average_reflectivity;
+    result.ambient_intensity = setup_.ambient_intensity;
+    result.ambient_source = setup_.ambient_source;
+    result.lightshot = setup_.lightshot;
+    result.ambient_field = setup_.ambient_field;
     // Bins 0 .. twice what a still camera reuses (2n x spp), the last one "or more".
     const uint64_t last_bin = 4 * uint64_t(in_.reuse_frames) * in_.render.spp;
     stats.reused_per_pixel_histogram.assign(last_bin + 1, 0);
@@ -399,10 +390,8 @@ class CameraObscuranceReuse final : public FrameRenderer {
   std::vector<std::string> aovs_;
   std::unique_ptr<RayScene> scene_;
   std::unique_ptr<LightSet> lights_;
-  AmbientTerm ambient_;
-  std::optional<LightShotAmbient> lightshot_;
-  std::shared_ptr<const AmbientField> field_;
-  bool vpls_ = false;
+  RenderResult setup_;                      // the ambient term, light shooting and its tallies
+  std::optional<IntegratorInputs> inputs_;  // resolved once; per frame only the seed changes
   double setup_seconds_ = 0;
   size_t pixels_ = 0;
   std::map<int, Camera> cameras_;  // of recent frames (scene_at_frame copies the scene)
@@ -418,14 +407,21 @@ class CameraObscuranceReuse final : public FrameRenderer {
 
 std::optional<std::string> camera_obscurance_reuse_refusal(const FrameRendererInputs& in) {
   if (in.render.integrator != "obscurance")
-    return "camera reuse is for the obscurance integrator, not " + in.render.integrator;
-  if (in.obscurance.sparse) return "camera reuse does not combine with --sparse";
-  if (!in.scene.animation) return "the scene has no animation";
+    return "it reuses obscurances: the " + in.render.integrator + " integrator has none (use --reuse none)";
+  if (in.obscurance.sparse)
+    return std::string(
+        "--sparse interpolates W between pixels of one eye, which camera reuse does not carry to the "
+        "other eyes: drop --sparse, or use --reuse none");
+  if (!in.scene.animation) return std::string("the scene has no animation");
   const Animation& a = *in.scene.animation;
   for (size_t i = 0; i < in.scene.objects.size(); ++i)
-    if (a.moves(i)) return "object '" + in.scene.objects[i].name + "' moves; camera reuse needs still objects";
+    if (a.moves(i))
+      return "object '" + in.scene.objects[i].name +
+             "' moves, and a reprojected hit holds only while the geometry is still (use --reuse none)";
   if (!a.point_lights.empty() || !a.directional_lights.empty() || !a.emissions.empty())
-    return "lights change over the animation; camera reuse needs still lights (the light reuse needs a still camera)";
+    return std::string(
+        "the camera and lights both move: reprojected direct light holds only for still lights "
+        "(use --reuse none)");
   return std::nullopt;
 }
 

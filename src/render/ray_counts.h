@@ -16,6 +16,7 @@ struct RayCounts {
   uint64_t bounce = 0;      // path-tracer continuation rays
   uint64_t reprojection = 0;  // visibility of a hit from another frame's eye (render/reprojection.h)
   uint64_t sparse_lookups = 0;  // first-hit W taken from the sparse cache (--sparse), no rays traced
+  uint64_t shadow_remembered = 0;  // shadow rays a light animation answered from an earlier frame, not traced
   // Adaptive obscurances: how many estimates used k batches (k = 1 .. 63; index 64: 64 or more),
   // and the most batches any estimate used. All zero without adaptive sampling.
   static constexpr uint32_t kBatchBins = 65;
@@ -37,6 +38,7 @@ struct RayCounts {
     bounce += o.bounce;
     reprojection += o.reprojection;
     sparse_lookups += o.sparse_lookups;
+    shadow_remembered += o.shadow_remembered;
     for (uint32_t k = 0; k < kBatchBins; ++k) adaptive_batches[k] += o.adaptive_batches[k];
     if (o.adaptive_max_batches > adaptive_max_batches) adaptive_max_batches = o.adaptive_max_batches;
     adaptive_batch_sum += o.adaptive_batch_sum;
@@ -73,7 +75,8 @@ struct RayCounts {
   }
   nlohmann::json to_json() const {
     return {{"camera", camera}, {"shadow", shadow}, {"obscurance", obscurance},
-            {"specular", specular}, {"bounce", bounce}, {"reprojection", reprojection}, {"total", total()}};
+            {"specular", specular}, {"bounce", bounce}, {"reprojection", reprojection}, {"total", total()},
+            {"shadow_remembered", shadow_remembered}};
   }
 };
 

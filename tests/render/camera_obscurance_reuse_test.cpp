@@ -220,5 +220,23 @@ TEST(CameraObscuranceReuse, MovingObjectsLightsAndOtherIntegratorsAreRefused) {
   EXPECT_FALSE(camera_obscurance_reuse_refusal(inputs(device, pan, small(2, 0), {}, 2)));
 }
 
+TEST(CameraObscuranceReuse, TheObscuranceModeReprojectsWhenTheCameraMoves) {
+  const Scene scene = cornell_pan(0.01f);
+  EmbreeDevice device;
+  const auto frames = make_frame_renderer("obscurance", inputs(device, scene, small(2, 0), {}, 2));
+  const FrameRender f = frames->render(0, nullptr);
+  EXPECT_GT(f.reuse.reused_samples, 0u);
+  EXPECT_GT(f.result.rays.reprojection, 0u);
+  Scene lit = cornell_pan(0.01f);
+  lit.animation->point_lights.push_back({});
+  try {
+    make_frame_renderer("obscurance", inputs(device, lit, small(2, 0), {}, 2));
+    ADD_FAILURE() << "a camera and light animation was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--reuse"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("lights"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace obscura
