@@ -1,6 +1,7 @@
 #include "render/frame_renderer.h"
 
 #include "core/error.h"
+#include "render/camera_obscurance_reuse.h"
 #include "render/independent_frames.h"
 #include "render/light_animation_reuse.h"
 
@@ -8,12 +9,14 @@ namespace obscura {
 
 namespace {
 
-// `obscurance`: light animations reuse recorded paths (7.3).
+// `obscurance`: light animations reuse recorded paths (7.3), camera animations reproject diffuse
+// hits into the neighbouring eyes (7.2).
+bool camera_moves(const FrameRendererInputs& in) { return in.scene.animation && !in.scene.animation->camera.empty(); }
 std::optional<std::string> obscurance_reuse_refusal(const FrameRendererInputs& in) {
-  return light_animation_reuse_refusal(in);
+  return camera_moves(in) ? camera_obscurance_reuse_refusal(in) : light_animation_reuse_refusal(in);
 }
 std::unique_ptr<FrameRenderer> make_obscurance_reuse(const FrameRendererInputs& in) {
-  return make_light_animation_reuse(in);
+  return camera_moves(in) ? make_camera_obscurance_reuse(in) : make_light_animation_reuse(in);
 }
 
 std::optional<std::string> never_refused(const FrameRendererInputs&) { return std::nullopt; }
@@ -29,7 +32,8 @@ const Entry kRegistry[] = {
     {"none", "every frame from scratch", &never_refused, &make_independent_frames},
     {"obscurance",
      "obscurance integrator: a light animation (camera and objects still) traces hits and W once and relights them "
-     "per frame, bit for bit the frames of `render --frame N` (7.3)",
+     "per frame, bit for bit the frames of `render --frame N` (7.3); a camera animation (objects and lights still) "
+     "adds each diffuse hit to the frames of --reuse-frames neighbours where their eyes see it (7.2)",
      &obscurance_reuse_refusal, &make_obscurance_reuse},
 };
 
@@ -65,9 +69,13 @@ std::string frame_reuse_help() {
   return help;
 }
 
-std::string default_frame_reuse(const std::string& integrator) { return integrator == "obscurance" ? "obscurance" : "none"; }
+std::string default_frame_reuse(const std::string& integrator) {
+  return integrator == "obscurance" ? "obscurance" : "none";
+}
 
-Camera camera_at_frame(const Scene& posed, const Camera& rest_camera) { return posed.camera ? *posed.camera : rest_camera; }
+Camera camera_at_frame(const Scene& posed, const Camera& rest_camera) {
+  return posed.camera ? *posed.camera : rest_camera;
+}
 
 std::vector<uint64_t> uniform_reuse_histogram(uint64_t pixels, uint64_t reused) {
   std::vector<uint64_t> histogram(reused + 1, 0);

@@ -1,6 +1,7 @@
 list(APPEND OBSCURA_SOURCES
   src/render/ambient_field.cpp
   src/render/ambient_term.cpp
+  src/render/camera_obscurance_reuse.cpp
   src/render/ao_integrator.cpp
   src/render/frame_renderer.cpp
   src/render/image_tiles.cpp
@@ -13,6 +14,7 @@ list(APPEND OBSCURA_SOURCES
   src/render/path_tracer.cpp
   src/render/primary_hits.cpp
   src/render/render_job.cpp
+  src/render/reprojection.cpp
   src/render/settings.cpp
   src/render/pixel_obscurance_cache.cpp
   src/render/sparse_obscurance.cpp
