@@ -46,6 +46,11 @@ struct AnimateOptions {
 
 constexpr const char* kDefaultOutput = "animation.mp4";
 
+nlohmann::json camera_json(const Camera& c) {
+  return {c.position.x, c.position.y, c.position.z, c.look_at.x, c.look_at.y, c.look_at.z,
+          c.up.x,       c.up.y,       c.up.z,       c.fov_degrees};
+}
+
 // What a frame's image depends on beyond the scene at that frame: the settings, the tone map
 // and AOV of PNG outputs, the camera and the lights (bake_fingerprint counts lights only where
 // they set Rave; a render's direct light always depends on them).
@@ -59,11 +64,21 @@ nlohmann::json frame_settings(const LoadedScene& loaded, const RenderOptions& o,
   return {{"render", to_json(loaded.render)},
           {"obscurance", to_json(loaded.obscurance)},
           {"png", {{"exposure", o.exposure}, {"aov", o.png_aov}}},
-          {"camera",
-           {camera.position.x, camera.position.y, camera.position.z, camera.look_at.x, camera.look_at.y,
-            camera.look_at.z, camera.up.x, camera.up.y, camera.up.z, camera.fov_degrees}},
+          {"camera", camera_json(camera)},
           {"lights", lights},
           {"reuse", {reuse, reuse_frames}}};
+}
+
+// What a frame made by camera reuse also depends on: the eyes of its group, clipped to the
+// rendered range (their samples land in it). Null where no mode reprojects.
+nlohmann::json group_cameras(const LoadedScene& loaded, const std::string& reuse, uint32_t n, int frame,
+                             const FrameRange& range) {
+  const Animation& a = *loaded.scene.animation;
+  if (reuse == "none" || a.camera.empty()) return nullptr;
+  nlohmann::json eyes = nlohmann::json::array();
+  const int first = std::max(range.first, frame - int(n)), last = std::min(range.last, frame + int(n));
+  for (int g = first; g <= last; ++g) eyes.push_back({g, camera_json(camera_at_frame(loaded.scene, g).value_or(loaded.camera))});
+  return eyes;
 }
 
 std::string hex(uint64_t v) {
@@ -220,8 +235,9 @@ int run_animate(const AnimateOptions& o) {
       // Without a camera of its own the scene is framed once, at rest: a camera that followed
       // the moving bounds would shake.
       const Camera camera = posed.camera ? *posed.camera : loaded.camera;
-      const std::string digest =
-          hex(bake_fingerprint(posed, frame_settings(loaded, o.render, posed, camera, reuse, o.reuse_frames), BakeElements{}).digest());
+      nlohmann::json settings = frame_settings(loaded, o.render, posed, camera, reuse, o.reuse_frames);
+      settings["group"] = group_cameras(loaded, reuse, o.reuse_frames, frame, range);
+      const std::string digest = hex(bake_fingerprint(posed, settings, BakeElements{}).digest());
       bool done = true;
       for (const FramePattern& p : patterns)
         done = done && std::filesystem::exists(p.path(frame)) && manifests.at(manifest_path(p)).vouches(p, frame, digest);

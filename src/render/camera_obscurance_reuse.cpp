@@ -180,11 +180,9 @@ class CameraObscuranceReuse final : public FrameRenderer {
   Camera camera(int frame) {
     auto it = cameras_.find(frame);
     if (it != cameras_.end()) return it->second;
-    Camera c = in_.scene.camera ? *in_.scene.camera : in_.rest_camera;
-    if (in_.scene.animation && !in_.scene.animation->camera.empty()) {
-      const Scene posed = scene_at_frame(in_.scene, frame);
-      if (posed.camera) c = *posed.camera;
-    }
+    // The camera alone, not a posed copy of the whole scene.
+    const Camera c = in_.scene.animation ? camera_at_frame(in_.scene, frame).value_or(in_.rest_camera)
+                                         : in_.scene.camera.value_or(in_.rest_camera);
     if (cameras_.size() > 4 * in_.reuse_frames + 4)
       cameras_.erase(cameras_.begin());  // only the group's are asked again
     return cameras_.emplace(frame, c).first->second;
@@ -394,7 +392,7 @@ class CameraObscuranceReuse final : public FrameRenderer {
   std::optional<IntegratorInputs> inputs_;  // resolved once; per frame only the seed changes
   double setup_seconds_ = 0;
   size_t pixels_ = 0;
-  std::map<int, Camera> cameras_;  // of recent frames (scene_at_frame copies the scene)
+  std::map<int, Camera> cameras_;  // of recent frames
   std::map<int, std::unique_ptr<FrameBuffers>> buffers_;
   std::unique_ptr<FrameBuffers>
       spare_;  // the last released frame's, for the next one  // the frames of the active group still to be made

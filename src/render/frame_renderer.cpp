@@ -73,7 +73,7 @@ std::string default_frame_reuse(const std::string& integrator) {
   return integrator == "obscurance" ? "obscurance" : "none";
 }
 
-Camera camera_at_frame(const Scene& posed, const Camera& rest_camera) {
+Camera frame_camera(const Scene& posed, const Camera& rest_camera) {
   return posed.camera ? *posed.camera : rest_camera;
 }
 

@@ -62,7 +62,7 @@ std::string frame_reuse_help();
 std::string default_frame_reuse(const std::string& integrator);
 
 // The scene's camera at `frame`, or `rest_camera` where it has none.
-Camera camera_at_frame(const Scene& posed, const Camera& rest_camera);
+Camera frame_camera(const Scene& posed, const Camera& rest_camera);
 // A histogram with every pixel in bin `reused` (a mode that reuses the same count everywhere).
 std::vector<uint64_t> uniform_reuse_histogram(uint64_t pixels, uint64_t reused);
 

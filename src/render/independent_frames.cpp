@@ -15,7 +15,7 @@ class IndependentFrames final : public FrameRenderer {
     const Scene posed = scene_at_frame(in_.scene, frame);
     const RayScene scene(in_.device, posed);
     FrameRender out;
-    out.result = render_image(scene, camera_at_frame(posed, in_.rest_camera), in_.render, in_.obscurance, progress);
+    out.result = render_image(scene, frame_camera(posed, in_.rest_camera), in_.render, in_.obscurance, progress);
     out.result.seconds += scene.build_seconds();
     const uint64_t pixels = uint64_t(in_.render.width) * in_.render.height;
     out.reuse.native_samples = pixels * in_.render.spp;

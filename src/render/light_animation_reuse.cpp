@@ -32,7 +32,7 @@ class LightAnimationReuse final : public FrameRenderer {
         geometry_scene_(scene_at_frame(in.scene, in.first_frame)),
         geometry_(in.device, geometry_scene_),
         geometry_lights_(geometry_),
-        camera_(camera_at_frame(geometry_scene_, in.rest_camera)),
+        camera_(frame_camera(geometry_scene_, in.rest_camera)),
         tiles_(camera_, in.render) {
     validate(in.render);
     validate(in.obscurance);

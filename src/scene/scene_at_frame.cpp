@@ -37,16 +37,20 @@ Scene scene_at_frame(const Scene& scene, double frame) {
   return out;
 }
 
+std::optional<Camera> camera_at_frame(const Scene& scene, double frame) {
+  const Animation& a = checked_animation(scene, frame);
+  if (a.camera.empty()) return scene.camera;
+  Camera c = scene.camera ? *scene.camera : frame_bounds(scene.bounds());
+  if (!a.camera.position.empty()) c.position = a.camera.position.at(frame);
+  if (!a.camera.look_at.empty()) c.look_at = a.camera.look_at.at(frame);
+  if (!a.camera.up.empty()) c.up = normalize(a.camera.up.at(frame));
+  if (!a.camera.fov.empty()) c.fov_degrees = a.camera.fov.at(frame);
+  return c;
+}
+
 void pose_camera_and_lights(const Scene& scene, double frame, Scene& out) {
   const Animation& a = checked_animation(scene, frame);
-  if (!a.camera.empty()) {
-    Camera c = out.camera ? *out.camera : frame_bounds(scene.bounds());
-    if (!a.camera.position.empty()) c.position = a.camera.position.at(frame);
-    if (!a.camera.look_at.empty()) c.look_at = a.camera.look_at.at(frame);
-    if (!a.camera.up.empty()) c.up = normalize(a.camera.up.at(frame));
-    if (!a.camera.fov.empty()) c.fov_degrees = a.camera.fov.at(frame);
-    out.camera = c;
-  }
+  if (!a.camera.empty()) out.camera = camera_at_frame(scene, frame);
   for (const PointLightTracks& t : a.point_lights) {
     PointLight& l = out.point_lights[t.light];
     if (!t.position.empty()) l.position = t.position.at(frame);

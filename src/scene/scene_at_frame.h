@@ -1,6 +1,8 @@
 // A frame of an animated scene as a static scene: what every consumer of a Scene reads.
 #pragma once
 
+#include <optional>
+
 #include "scene/scene.h"
 
 namespace obscura {
@@ -11,6 +13,10 @@ namespace obscura {
 // still know the frame range and every frame shares the same dmax and light-shooting disc.
 // Throws InputError naming the scene when it has no animation or `frame` is outside its range.
 Scene scene_at_frame(const Scene& scene, double frame);
+
+// The scene's camera at `frame`: from its tracks, else the scene's own (nullopt: none, the
+// caller frames the bounds). Throws as scene_at_frame does.
+std::optional<Camera> camera_at_frame(const Scene& scene, double frame);
 
 // scene_at_frame's camera, lights and emissions alone, written over `out` (a copy of `scene`, or
 // of one of its frames: same lights and materials), its meshes left as they are: what a light

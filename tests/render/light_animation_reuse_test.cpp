@@ -45,7 +45,7 @@ FrameRendererInputs inputs(const EmbreeDevice& device, const Scene& scene, const
 RenderResult from_scratch(const EmbreeDevice& device, const Scene& scene, int frame, const Settings& s) {
   const Scene posed = scene_at_frame(scene, frame);
   const RayScene rays(device, posed);
-  return render_image(rays, camera_at_frame(posed, camera_of(scene)), s.render, s.obscurance, nullptr);
+  return render_image(rays, frame_camera(posed, camera_of(scene)), s.render, s.obscurance, nullptr);
 }
 
 // Layers that differ, by name, with the first differing pixel; empty when every bit agrees.
