@@ -9,6 +9,7 @@ Lobe choose_lobe(const LobeFractions& f, float u) {
   if ((u -= f.specular) < 0) return Lobe::kSpecular;
   if ((u -= f.transparent) < 0) return Lobe::kTransparent;
   if ((u -= f.translucent) < 0) return Lobe::kTranslucent;
+  if ((u -= f.glossy) < 0) return Lobe::kGlossy;
   return Lobe::kAbsorbed;
 }
 
@@ -16,6 +17,7 @@ Lobe choose_lobe_scaled(const LobeFractions& f, float u) {
   const Lobe lobe = choose_lobe(f, u * f.sum());
   if (lobe != Lobe::kAbsorbed) return lobe;
   // u * sum rounded up to the sum: the last lobe with a fraction.
+  if (f.glossy > 0) return Lobe::kGlossy;
   if (f.translucent > 0) return Lobe::kTranslucent;
   if (f.transparent > 0) return Lobe::kTransparent;
   if (f.specular > 0) return Lobe::kSpecular;

@@ -15,16 +15,18 @@
 namespace obscura {
 
 // A surface's lobe fractions in the order they are chosen; what their sum leaves is absorbed.
+// Glossy (geometry/phong_lobe.h) comes last so that materials without it choose as they did
+// before it existed.
 struct LobeFractions {
-  float diffuse = 0, specular = 0, transparent = 0, translucent = 0;
-  float sum() const { return diffuse + specular + transparent + translucent; }
+  float diffuse = 0, specular = 0, transparent = 0, translucent = 0, glossy = 0;
+  float sum() const { return diffuse + specular + transparent + translucent + glossy; }
 };
 
-enum class Lobe : uint8_t { kDiffuse, kSpecular, kTransparent, kTranslucent, kAbsorbed };
+enum class Lobe : uint8_t { kDiffuse, kSpecular, kTransparent, kTranslucent, kGlossy, kAbsorbed };
 
-// The lobe whose interval of [0, 1) holds u: [0, diffuse) diffuse, then specular, transparent and
-// translucent in turn, and past their sum kAbsorbed. With u uniform, each lobe's probability is
-// its fraction.
+// The lobe whose interval of [0, 1) holds u: [0, diffuse) diffuse, then specular, transparent,
+// translucent and glossy in turn, and past their sum kAbsorbed. With u uniform, each lobe's
+// probability is its fraction.
 Lobe choose_lobe(const LobeFractions& f, float u);
 
 // The same choice with u scaled to the sum of the fractions: lobe i with probability

@@ -49,7 +49,7 @@ AmbientTerm compute_ambient(const Scene& scene, bool color_bleeding) {
   double reflect[3] = {0, 0, 0}, emit[3] = {0, 0, 0};
   for (const SceneObject& object : scene.objects) {
     const Material& m = scene.materials[object.material];
-    const Rgb r = m.average_diffuse_reflectivity();
+    const Rgb r = m.average_diffuse_reflectivity() + m.glossy_reflectivity();  // glossy reflects as diffuse here
     const double area = object.mesh.area();
     a.total_area += area;
     for (int c = 0; c < 3; ++c) {

@@ -75,7 +75,7 @@ Rgb ObscuranceEstimator::follow(Ray ray, Hit hit, uint64_t element, uint32_t ind
     LobeFractions lobes = m.lobe_fractions();
     // Without colour bleeding every opaque hit is an occluder, whatever its albedo: the absorbed
     // remainder counts as diffuse.
-    if (!color_bleeding_) lobes.diffuse = 1.0f - (lobes.specular + lobes.transparent + lobes.translucent);
+    if (!color_bleeding_) lobes.diffuse = 1.0f - (lobes.specular + lobes.transparent + lobes.translucent + lobes.glossy);
     const uint32_t bounce = dimension + event * Dim::kDimsPerBounce;
     Vec3 dir;
     switch (choose_lobe(lobes, sampler_.get_1d(element, index, bounce + Dim::LobeChoice))) {
@@ -93,6 +93,8 @@ Rgb ObscuranceEstimator::follow(Ray ray, Hit hit, uint64_t element, uint32_t ind
         if (color_bleeding_) weight *= m.transmission_color;
         break;
       case Lobe::kTranslucent: return weight * open_value_ * nondiffuse_.translucent_occluder;  // rho = 1
+      // An obscurance has no viewer to be glossy towards: the lobe occludes as a diffuse one.
+      case Lobe::kGlossy: return weight * (color_bleeding_ ? m.glossy_color : Rgb(1.0f)) * rho(d);
       case Lobe::kAbsorbed: return Rgb(0.0f);
     }
     if (event + 1 >= nondiffuse_.max_events) return weight * open_value_;

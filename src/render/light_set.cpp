@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "geometry/phong_lobe.h"
 #include "sampling/warp.h"
 
 namespace obscura {
@@ -55,10 +56,10 @@ float LightSet::pdf_area(uint32_t object, uint32_t triangle) const {
   return select_->pmf(i) / triangles_[i].area;
 }
 
-Rgb LightSet::direct_lambert(Vec3 p, Vec3 ng, Vec3 n, Rgb r, float u_select, Vec2 u_point, bool mis_bsdf,
-                             float bsdf_pick, RayCounts& counts) const {
+template <typename Brdf, typename BsdfPdf>
+Rgb LightSet::direct(Vec3 p, Vec3 ng, Vec3 n, const Brdf& brdf, const BsdfPdf& bsdf_pdf, float u_select, Vec2 u_point,
+                     bool mis_bsdf, RayCounts& counts) const {
   Rgb sum(0.0f);
-  const Rgb f = r * kInvPi;
   if (!triangles_.empty()) {
     const LightPointSample ls = sample_area(u_select, u_point);
     const Vec3 d = ls.point - p;
@@ -70,8 +71,8 @@ Rgb LightSet::direct_lambert(Vec3 p, Vec3 ng, Vec3 n, Rgb r, float u_select, Vec
       if (!scene_.occluded(spawn_ray_to(p, ng, ls.point))) {
         const float pdf_solid_angle = ls.pdf_area * dist2 / cos_l;
         float weight = 1.0f;
-        if (mis_bsdf) weight = power_heuristic(pdf_solid_angle, bsdf_pick * cos_s * kInvPi);
-        sum += ls.emission * f * (weight * cos_s / pdf_solid_angle);
+        if (mis_bsdf) weight = power_heuristic(pdf_solid_angle, bsdf_pdf(wi, cos_s));
+        sum += ls.emission * brdf(wi) * (weight * cos_s / pdf_solid_angle);
       }
     }
   }
@@ -82,16 +83,32 @@ Rgb LightSet::direct_lambert(Vec3 p, Vec3 ng, Vec3 n, Rgb r, float u_select, Vec
     const float cos_s = dot(wi, n);
     if (cos_s <= 0 || dot(wi, ng) <= 0) continue;
     ++counts.shadow;
-    if (!scene_.occluded(spawn_ray_to(p, ng, light.position))) sum += light.intensity * f * (cos_s / dist2);
+    if (!scene_.occluded(spawn_ray_to(p, ng, light.position))) sum += light.intensity * brdf(wi) * (cos_s / dist2);
   }
   for (const DirectionalLight& light : scene_.scene().directional_lights) {
     const Vec3 wi = -light.direction;
     const float cos_s = dot(wi, n);
     if (cos_s <= 0 || dot(wi, ng) <= 0) continue;
     ++counts.shadow;
-    if (!scene_.occluded(spawn_ray(p, ng, wi))) sum += light.irradiance * f * cos_s;
+    if (!scene_.occluded(spawn_ray(p, ng, wi))) sum += light.irradiance * brdf(wi) * cos_s;
   }
   return sum;
+}
+
+Rgb LightSet::direct_lambert(Vec3 p, Vec3 ng, Vec3 n, Rgb r, float u_select, Vec2 u_point, bool mis_bsdf,
+                             float bsdf_pick, RayCounts& counts) const {
+  const Rgb f = r * kInvPi;
+  return direct(
+      p, ng, n, [f](Vec3) { return f; }, [bsdf_pick](Vec3, float cos_s) { return bsdf_pick * cos_s * kInvPi; },
+      u_select, u_point, mis_bsdf, counts);
+}
+
+Rgb LightSet::direct_glossy(Vec3 p, Vec3 ng, Vec3 n, Vec3 wo, Rgb ks, float exponent, float u_select, Vec2 u_point,
+                            bool mis_bsdf, RayCounts& counts) const {
+  const PhongLobe lobe(exponent);
+  return direct(
+      p, ng, n, [&](Vec3 wi) { return ks * lobe.eval(wo, wi, n); },
+      [&](Vec3 wi, float) { return lobe.pdf(wo, wi, n); }, u_select, u_point, mis_bsdf, counts);
 }
 
 }  // namespace obscura

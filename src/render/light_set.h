@@ -42,8 +42,18 @@ class LightSet {
   // probability with which the caller's BSDF sampling would have chosen this lobe.
   Rgb direct_lambert(Vec3 p, Vec3 ng, Vec3 n, Rgb r, float u_select, Vec2 u_point, bool mis_bsdf, float bsdf_pick,
                      RayCounts& counts) const;
+  // The same for the glossy lobe (geometry/phong_lobe.h) of reflectance `ks` and `exponent`, seen
+  // from `wo`; with `mis_bsdf` the area-light sample is weighted against the lobe's own sampling.
+  Rgb direct_glossy(Vec3 p, Vec3 ng, Vec3 n, Vec3 wo, Rgb ks, float exponent, float u_select, Vec2 u_point,
+                    bool mis_bsdf, RayCounts& counts) const;
 
  private:
+  // One shadow ray per light as above, for any BRDF: brdf(wi) is f, bsdf_pdf(wi) the solid-angle
+  // density of the caller's BSDF sampling (for MIS).
+  template <typename Brdf, typename BsdfPdf>
+  Rgb direct(Vec3 p, Vec3 ng, Vec3 n, const Brdf& brdf, const BsdfPdf& bsdf_pdf, float u_select, Vec2 u_point,
+             bool mis_bsdf, RayCounts& counts) const;
+
   const RayScene& scene_;
   std::vector<EmissiveTriangle> triangles_;
   std::vector<int64_t> first_light_of_object_;  // -1 for objects that do not emit

@@ -9,6 +9,7 @@
 #include "core/frame.h"
 #include "core/json_values.h"
 #include "geometry/lobes.h"
+#include "geometry/phong_lobe.h"
 #include "sampling/distribution.h"
 #include "sampling/hash.h"
 #include "sampling/sampler.h"
@@ -141,6 +142,13 @@ LightShotAmbient shoot_from_lights(const RayScene& scene, uint32_t paths, uint64
           dir = Frame(-sp.shading_normal).to_world(cosine_hemisphere(u2(bounce, Dim::BsdfDirection)));
           lobe = tint * m.transmission_color;
           break;
+        case Lobe::kGlossy: {
+          const PhongLobe phong(m.glossy_exponent);
+          dir = phong.sample(-ray.direction, sp.shading_normal, u2(bounce, Dim::BsdfDirection));
+          const bool above = dot(dir, sp.shading_normal) > 0 && dot(dir, ng) > 0;
+          lobe = above ? m.glossy_color * phong.sample_weight(dir, sp.shading_normal) : Rgb(0.0f);
+          break;
+        }
         case Lobe::kAbsorbed: lobe = Rgb(0.0f); break;
       }
       const float q = std::min(1.0f, lobe.max_component());

@@ -83,7 +83,7 @@ void ObscuranceIntegrator::first_hit_obscurance(const CameraSample* samples, siz
     if (!in_.scene.intersect(samples[i].ray, &h)) continue;
     const SurfacePoint sp = in_.scene.surface(samples[i].ray, h);
     const Material& m = in_.scene.material(sp.material);
-    if ((!m.two_sided && !sp.front_face) || (m.tint(sp.uv) * m.diffuse).is_black()) continue;
+    if ((!m.two_sided && !sp.front_face) || (m.tint(sp.uv) * m.diffuse + m.glossy_reflectivity()).is_black()) continue;
     hits[i] = sp;
     queries.push_back({sp.position, sp.geometric_normal, sp.shading_normal,
                        obscurance_element(samples[i].pixel, samples[i].sample, 0, 0)});
@@ -153,8 +153,10 @@ void ObscuranceIntegrator::trace_path(const CameraSample& cs, uint32_t index, Rg
     const Rgb tint = m.tint(sp.uv);
     // Per side, what multiplies direct light and what multiplies IA W: the same on the front; on
     // the back the leaf's translucency factor may differ from the lobe's fraction (6.2.3).
+    // A glossy lobe adds its own direct light on the front and its reflectance to R for IA W.
     const Rgb lobes[2] = {tint * m.diffuse, tint * m.transmission_color * m.translucent};
-    const Rgb ambient_lobes[2] = {lobes[0], tint * m.transmission_color * m.back_obscurance_factor()};
+    const Rgb ambient_lobes[2] = {lobes[0] + m.glossy_reflectivity(),
+                                  tint * m.transmission_color * m.back_obscurance_factor()};
     for (int side = 0; side < 2; ++side) {
       const Rgb r = lobes[side], r_ambient = ambient_lobes[side];
       if (r.is_black() && r_ambient.is_black()) continue;
@@ -177,6 +179,12 @@ void ObscuranceIntegrator::trace_path(const CameraSample& cs, uint32_t index, Rg
         const float u_select = pixel_sampler_->get_1d(pixel, sample, dim + Dim::LightSelect);
         direct = in_.lights.direct_lambert(sp.position, ng, ns, r, u_select, u_light, false, 1.0f, counts);
       }
+      if (side == 0 && m.glossy > 0) {
+        const Vec2 u_light = pixel_sampler_->get_2d(pixel, sample, dim + Dim::LightPoint);
+        const float u_select = pixel_sampler_->get_1d(pixel, sample, dim + Dim::LightSelect);
+        direct += in_.lights.direct_glossy(sp.position, ng, ns, -ray.direction, m.glossy_reflectivity(),
+                                           m.glossy_exponent, u_select, u_light, false, counts);
+      }
       // Indirect light R(P) IA W(P): W now when cached (--sparse) or adaptive, else once the
       // batch's paths are done.
       Rgb indirect(0.0f);
@@ -184,7 +192,7 @@ void ObscuranceIntegrator::trace_path(const CameraSample& cs, uint32_t index, Rg
       const Rgb ia = in_.ambient_at(sp.position, ng);
       if (primary && side == 0 && in_.sparse && in_.sparse->lookup(pixel, sp, &cached)) {
         ++counts.sparse_lookups;  // W from the sparse cache: no rays
-        indirect = r * ia * cached;
+        indirect = r_ambient * ia * cached;
         aovs[kObscurance] += cached;
       } else if (adaptive_) {
         const ObscuranceEstimate w = adaptive_->estimate(sp.position, ng, ns, element, Dim::Obscurance,

@@ -4,6 +4,7 @@
 
 #include "core/frame.h"
 #include "geometry/lobes.h"
+#include "geometry/phong_lobe.h"
 #include "sampling/warp.h"
 
 namespace obscura {
@@ -21,7 +22,7 @@ void PathTracer::trace(const Ray& camera_ray, uint64_t pixel, uint32_t sample, R
   Ray ray = camera_ray;
   Rgb beta(1.0f);
   bool delta_bounce = true;  // camera rays and mirror/glass bounces cannot be light-sampled
-  float bsdf_pdf = 0;        // solid-angle pdf of the last diffuse bounce, for MIS
+  float bsdf_pdf = 0;        // solid-angle pdf of the last diffuse or glossy bounce, for MIS
   ++counts.camera;
   auto add = [&](uint32_t depth, Rgb value) {
     aovs[kFinal] += value;
@@ -61,6 +62,18 @@ void PathTracer::trace(const Ray& camera_ray, uint64_t pixel, uint32_t sample, R
       dir = Frame(ns).to_world(local);
       if (dot(dir, ng) <= 0) break;  // below the true surface: the shading normal lied
       bsdf_pdf = local.z * kInvPi;
+      delta_bounce = false;
+    } else if (lobe == Lobe::kGlossy) {
+      const Vec3 ng = sp.geometric_normal, ns = sp.shading_normal;
+      const Vec2 u_light = sampler_->get_2d(pixel, sample, dim + Dim::LightPoint);
+      const float u_select = sampler_->get_1d(pixel, sample, dim + Dim::LightSelect);
+      add(depth + 1, beta * in_.lights.direct_glossy(sp.position, ng, ns, wo, m.glossy_color, m.glossy_exponent, u_select,
+                                                     u_light, true, counts));
+      const PhongLobe phong(m.glossy_exponent);
+      dir = phong.sample(wo, ns, sampler_->get_2d(pixel, sample, dim + Dim::BsdfDirection));
+      if (dot(dir, ns) <= 0 || dot(dir, ng) <= 0) break;  // below the surface: the lobe's absorbed share
+      albedo = m.glossy_color * phong.sample_weight(dir, ns);
+      bsdf_pdf = phong.pdf(wo, dir, ns);
       delta_bounce = false;
     } else if (lobe == Lobe::kSpecular) {
       albedo = m.specular_color;

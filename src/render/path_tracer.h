@@ -1,6 +1,7 @@
 // Reference path tracer on the same scene, materials and ray queries: next-event estimation with
-// multiple importance sampling against cosine BSDF sampling for area lights, one lobe chosen per
-// bounce by its fraction, Russian roulette by the chosen lobe's albedo.
+// multiple importance sampling against the lobe's own sampling (cosine for diffuse, the Phong lobe
+// for glossy) for area lights, one lobe chosen per bounce by its fraction, Russian roulette by the
+// chosen lobe's sample weight.
 // AOVs: final, direct (emission and one-bounce light), indirect (the rest).
 #pragma once
 

@@ -22,6 +22,12 @@ struct Material {
   float specular = 0.0f;     // ideal mirror
   float transparent = 0.0f;  // smooth dielectric (Fresnel reflection and refraction)
   float translucent = 0.0f;  // Lambertian transmission to the back side
+  // Normalised Phong lobe (geometry/phong_lobe.h) of reflectance glossy_color; the path tracer
+  // follows it, the obscurance integrator takes its direct light and counts glossy_color as a
+  // diffuse reflectivity for R IA W (an obscurance has no direction to be glossy about).
+  float glossy = 0.0f;
+  Rgb glossy_color{1.0f};
+  float glossy_exponent = 50.0f;  // Phong exponent: higher is sharper; 1 is nearly diffuse
   Rgb specular_color{1.0f};
   Rgb transmission_color{1.0f};
   float ior = 1.5f;
@@ -58,9 +64,12 @@ struct Material {
   }
   // The factor of the back side's obscurance (times tint and transmission colour).
   float back_obscurance_factor() const { return translucency.value_or(translucent); }
-  LobeFractions lobe_fractions() const { return {diffuse, specular, transparent, translucent}; }
+  LobeFractions lobe_fractions() const { return {diffuse, specular, transparent, translucent, glossy}; }
+  // What the obscurance side (integrator, estimator, light shooting) reflects as if diffuse:
+  // the Lambertian lobe and the glossy lobe's reflectance.
+  Rgb glossy_reflectivity() const { return glossy_color * glossy; }
   bool is_emissive() const { return !emission.is_black(); }
-  bool is_purely_diffuse() const { return specular == 0 && transparent == 0 && translucent == 0; }
+  bool is_purely_diffuse() const { return specular == 0 && transparent == 0 && translucent == 0 && glossy == 0; }
   bool has_inner_obscurance() const { return translucent > 0 && inner_dmax > 0; }
   // Some rays may pass through: a coverage texture, or a constant coverage below 1.
   bool is_alpha_cut() const { return alpha_texture != nullptr || alpha_factor < 1; }

@@ -220,6 +220,12 @@ class SceneReader : private JsonReader {
   void read_specular(const json& v, const std::string& path, Material& m) { m.specular = fraction(v, path); }
   void read_transparent(const json& v, const std::string& path, Material& m) { m.transparent = fraction(v, path); }
   void read_translucent(const json& v, const std::string& path, Material& m) { m.translucent = fraction(v, path); }
+  void read_glossy(const json& v, const std::string& path, Material& m) { m.glossy = fraction(v, path); }
+  void read_glossy_color(const json& v, const std::string& path, Material& m) { m.glossy_color = reflectance(v, path); }
+  // Past 10^6 the lobe is a mirror to float precision: `specular` says that better.
+  void read_glossy_exponent(const json& v, const std::string& path, Material& m) {
+    m.glossy_exponent = number_in(v, path, 0, 1e6, true, false);
+  }
   void read_specular_color(const json& v, const std::string& path, Material& m) {
     m.specular_color = reflectance(v, path);
   }
@@ -274,11 +280,11 @@ class SceneReader : private JsonReader {
     for (const MaterialField& f : material_fields())
       if (const json* v = find(j, f.key); v && f.read) (this->*f.read)(*v, child(path, f.key), m);
 
-    const float others = m.specular + m.transparent + m.translucent;
+    const float others = m.specular + m.transparent + m.translucent + m.glossy;
     if (!find(j, "diffuse")) m.diffuse = std::max(0.0f, 1.0f - others);
     if (m.diffuse + others > 1 + 1e-6) {
       std::ostringstream s;
-      s << "lobe fractions diffuse + specular + transparent + translucent sum to " << (m.diffuse + others)
+      s << "lobe fractions diffuse + specular + transparent + translucent + glossy sum to " << (m.diffuse + others)
         << " (at most 1 allowed)";
       fail(path, s.str());
     }
@@ -539,6 +545,11 @@ std::span<const SceneReader::MaterialField> SceneReader::material_fields() {
       {"specular", &SceneReader::read_specular, [](const Material& m) { return json(m.specular); }, nullptr},
       {"transparent", &SceneReader::read_transparent, [](const Material& m) { return json(m.transparent); }, nullptr},
       {"translucent", &SceneReader::read_translucent, [](const Material& m) { return json(m.translucent); }, nullptr},
+      {"glossy", &SceneReader::read_glossy, [](const Material& m) { return json(m.glossy); }, nullptr},
+      {"glossy_color", &SceneReader::read_glossy_color, [](const Material& m) { return to_json_array(m.glossy_color); },
+       nullptr},
+      {"glossy_exponent", &SceneReader::read_glossy_exponent, [](const Material& m) { return json(m.glossy_exponent); },
+       nullptr},
       {"specular_color", &SceneReader::read_specular_color,
        [](const Material& m) { return to_json_array(m.specular_color); }, nullptr},
       {"transmission_color", &SceneReader::read_transmission_color,
@@ -566,7 +577,7 @@ std::span<const SceneReader::MaterialField> SceneReader::material_fields() {
 // A field added to Material must get a row above (the reader and checkpoint fingerprints read
 // the table); this catches the addition on the one ABI obscura is built for.
 #if defined(__GLIBCXX__) && defined(__x86_64__)
-static_assert(sizeof(Material) == 184, "Material changed: give its new field a row in material_fields()");
+static_assert(sizeof(Material) == 200, "Material changed: give its new field a row in material_fields()");
 #endif
 
 }  // namespace

@@ -15,16 +15,17 @@
 namespace obscura {
 namespace {
 
-constexpr int kLobes = 5;  // Lobe::kDiffuse .. Lobe::kAbsorbed
+constexpr int kLobes = 6;  // Lobe::kDiffuse .. Lobe::kAbsorbed
 
 std::array<double, kLobes> expected_probabilities(const LobeFractions& f) {
-  return {f.diffuse, f.specular, f.transparent, f.translucent, std::max(0.0, 1.0 - double(f.sum()))};
+  return {f.diffuse, f.specular, f.transparent, f.translucent, f.glossy, std::max(0.0, 1.0 - double(f.sum()))};
 }
 
 const LobeFractions kFractions[] = {
     {1, 0, 0, 0},          {0, 1, 0, 0},         {0, 0, 1, 0},       {0, 0, 0, 1},
     {0.5f, 0.5f, 0, 0},    {0.2f, 0.3f, 0.1f, 0.4f}, {0.1f, 0, 0.6f, 0}, {0, 0.05f, 0.95f, 0},
     {0.7f, 0, 0, 0.3f},    {0, 0, 0, 0},         {0.25f, 0.25f, 0.25f, 0.2f},
+    {0, 0, 0, 0, 1},       {0.3f, 0.1f, 0, 0.1f, 0.4f}, {0.5f, 0, 0, 0, 0.25f},
 };
 
 // u at the centres of n equal cells of [0, 1): each lobe's count is its fraction x n, up to the
@@ -43,16 +44,17 @@ TEST(ChooseLobe, ExactCountsOverAUniformGridAreTheFractions) {
   }
 }
 
-// The order is diffuse, specular, transparent, translucent, absorbed: the same u picks the same
-// lobe in every integrator.
+// The order is diffuse, specular, transparent, translucent, glossy, absorbed: the same u picks the
+// same lobe in every integrator.
 TEST(ChooseLobe, IntervalsFollowTheFixedOrder) {
-  const LobeFractions f{0.2f, 0.3f, 0.1f, 0.2f};
+  const LobeFractions f{0.2f, 0.3f, 0.1f, 0.2f, 0.1f};
   EXPECT_EQ(choose_lobe(f, 0.0f), Lobe::kDiffuse);
   EXPECT_EQ(choose_lobe(f, 0.19f), Lobe::kDiffuse);
   EXPECT_EQ(choose_lobe(f, 0.21f), Lobe::kSpecular);
   EXPECT_EQ(choose_lobe(f, 0.55f), Lobe::kTransparent);
   EXPECT_EQ(choose_lobe(f, 0.65f), Lobe::kTranslucent);
-  EXPECT_EQ(choose_lobe(f, 0.81f), Lobe::kAbsorbed);
+  EXPECT_EQ(choose_lobe(f, 0.81f), Lobe::kGlossy);
+  EXPECT_EQ(choose_lobe(f, 0.91f), Lobe::kAbsorbed);
   EXPECT_EQ(choose_lobe(f, 0.99999994f), Lobe::kAbsorbed);
 }
 
@@ -67,7 +69,7 @@ TEST(ChooseLobe, ScaledChoiceIsProportionalAndNeverAbsorbed) {
     std::array<double, kLobes> count{};
     for (int k = 0; k < n; ++k) ++count[int(choose_lobe_scaled(f, (k + 0.5f) / n))];
     const std::array<double, kLobes> p = expected_probabilities(f);
-    for (int l = 0; l < 4; ++l) EXPECT_NEAR(count[l] / n, p[l] / f.sum(), 2.0 / n) << "lobe " << l;
+    for (int l = 0; l < 5; ++l) EXPECT_NEAR(count[l] / n, p[l] / f.sum(), 2.0 / n) << "lobe " << l;
     EXPECT_EQ(count[int(Lobe::kAbsorbed)], 0);
     EXPECT_NE(choose_lobe_scaled(f, 0.99999994f), Lobe::kAbsorbed);
   }

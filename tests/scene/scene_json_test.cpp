@@ -262,6 +262,18 @@ TEST(SceneJson, ValueRanges) {
   EXPECT_NE(sum.find("sum to 1.1"), std::string::npos) << sum;
   EXPECT_EQ(material_error(R"({"diffuse": 0.5, "specular": 0.5})"), "(no error)");
   EXPECT_EQ(material_error(R"({"diffuse": 0.7, "specular": 0.3000001})"), "(no error)");  // within 1e-6
+  EXPECT_NE(material_error(R"({"glossy": 1.5})").find("key /materials/m/glossy"), std::string::npos);
+  EXPECT_NE(material_error(R"({"glossy": "yes"})").find("key /materials/m/glossy"), std::string::npos);
+  EXPECT_NE(material_error(R"({"glossy_exponent": 0})").find("key /materials/m/glossy_exponent"), std::string::npos);
+  EXPECT_NE(material_error(R"({"glossy_exponent": -3})").find("key /materials/m/glossy_exponent"), std::string::npos);
+  EXPECT_NE(material_error(R"({"glossy_exponent": 1e7})").find("key /materials/m/glossy_exponent"), std::string::npos);
+  EXPECT_NE(material_error(R"({"glossy_color": [0.5, -0.1, 0.5]})").find("key /materials/m/glossy_color/1"),
+            std::string::npos);
+  EXPECT_NE(material_error(R"({"glossy_colour": [0.5, 0.5, 0.5]})").find("glossy_colour"), std::string::npos);
+  const std::string glossy_sum = material_error(R"({"diffuse": 0.5, "glossy": 0.6})");
+  EXPECT_NE(glossy_sum.find("sum to 1.1"), std::string::npos) << glossy_sum;
+  EXPECT_EQ(material_error(R"({"diffuse": 0.5, "glossy": 0.5, "glossy_exponent": 40, "glossy_color": [0.9, 0.9, 0.9]})"),
+            "(no error)");
   EXPECT_NE(material_error(R"({"ior": 0})").find("key /materials/m/ior"), std::string::npos);
   EXPECT_NE(material_error(R"({"ior": -1.5})").find("key /materials/m/ior"), std::string::npos);
 
@@ -293,6 +305,19 @@ TEST(SceneJson, ValueRanges) {
 }
 
 // Inner obscurances (6.2.3) and alpha cut-outs: the new material keys, and their errors.
+TEST(SceneJson, GlossyKeysReadIntoTheMaterial) {
+  const Scene s = parse(
+      R"({"version": 1, "materials": {"g": {"glossy": 0.7, "glossy_color": [0.9, 0.8, 0.7], "glossy_exponent": 35}},
+          "objects": [{"box": {"min": [0,0,0], "max": [1,1,1]}, "material": "g"}]})");
+  const Material& m = s.materials[s.objects[0].material];
+  EXPECT_FLOAT_EQ(m.glossy, 0.7f);
+  EXPECT_FLOAT_EQ(m.diffuse, 0.3f) << "diffuse defaults to what the other lobes leave";
+  EXPECT_FLOAT_EQ(m.glossy_color.g, 0.8f);
+  EXPECT_FLOAT_EQ(m.glossy_exponent, 35.0f);
+  EXPECT_FALSE(m.is_purely_diffuse());
+  EXPECT_FLOAT_EQ(m.lobe_fractions().glossy, 0.7f);
+}
+
 TEST(SceneJson, TranslucencyAndAlphaKeys) {
   const auto material_error = [](const std::string& body) {
     return error_of(R"({"version": 1, "materials": {"m": )" + body +

@@ -47,6 +47,22 @@ inline Scene sphere_inside(float radius, Rgb r, int segments = 512) {
   return s;
 }
 
+// A square glossy plane of half-size `half` at y = 0 facing up (+y): the normalised Phong lobe
+// alone (geometry/phong_lobe.h), reflectance `ks`, exponent `exponent`.
+inline Scene glossy_plane(Rgb ks, float exponent, float half = 10.0f) {
+  Scene s;
+  s.source = "test:glossy-plane";
+  Material m;
+  m.name = "glossy";
+  m.diffuse = 0;
+  m.glossy = 1;
+  m.glossy_color = ks;
+  m.glossy_exponent = exponent;
+  const uint32_t mat = s.add_material(m);
+  s.objects.push_back({"plane", make_quad({-half, 0, -half}, {0, 0, 2 * half}, {2 * half, 0, 0}), mat});
+  return s;
+}
+
 // An n x n vertex grid over [-s, s]^2 at y = 0 facing up: a floor whose vertices are bake elements.
 inline TriangleMesh floor_grid(int n, float s) {
   TriangleMesh m;
