@@ -18,22 +18,45 @@ PathTracer::PathTracer(const IntegratorInputs& inputs)
     : in_(inputs), sampler_(make_sampler(inputs.render.sampler, inputs.render.spp, inputs.render.seed)) {}
 
 void PathTracer::trace(const Ray& camera_ray, uint64_t pixel, uint32_t sample, Rgb* aovs, RayCounts& counts) const {
+  ++counts.camera;
+  walk(camera_ray, pixel, sample, 0, true, [&](uint32_t depth, Rgb value) {
+    aovs[kFinal] += value;
+    aovs[depth <= 1 ? kDirect : kIndirect] += value;
+  }, nullptr, counts);
+}
+
+void PathTracer::trace_reflected(const Ray& camera_ray, uint64_t pixel, uint32_t sample, Rgb* aovs,
+                                 RayCounts& counts) const {
+  walk(camera_ray, pixel, sample, 0, false, [&](uint32_t depth, Rgb value) {
+    aovs[kFinal] += value;
+    aovs[depth <= 1 ? kDirect : kIndirect] += value;
+  }, nullptr, counts);
+}
+
+PathContinuation PathTracer::continue_path(const Ray& ray, uint64_t pixel, uint32_t sample, RayCounts& counts) const {
+  PathContinuation c;
+  walk(ray, pixel, sample, 1, true, [&](uint32_t depth, Rgb value) { (depth <= 1 ? c.emitted : c.beyond) += value; },
+       &c.emitter_light_pdf, counts);
+  return c;
+}
+
+template <typename Add>
+void PathTracer::walk(Ray ray, uint64_t pixel, uint32_t sample, uint32_t first_depth, bool first_emission,
+                      const Add& add, float* first_emitter_pdf, RayCounts& counts) const {
   const RayScene& scene = in_.scene;
-  Ray ray = camera_ray;
   Rgb beta(1.0f);
   bool delta_bounce = true;  // camera rays and mirror/glass bounces cannot be light-sampled
   float bsdf_pdf = 0;        // solid-angle pdf of the last diffuse or glossy bounce, for MIS
-  ++counts.camera;
-  auto add = [&](uint32_t depth, Rgb value) {
-    aovs[kFinal] += value;
-    aovs[depth <= 1 ? kDirect : kIndirect] += value;
-  };
-  for (uint32_t depth = 0; depth < in_.render.max_path_length; ++depth) {
+  for (uint32_t depth = first_depth; depth < in_.render.max_path_length; ++depth) {
     Hit hit;
     if (!scene.intersect(ray, &hit)) break;
     const SurfacePoint sp = scene.surface(ray, hit);
     const Material& m = scene.material(sp.material);
-    if (m.is_emissive() && sp.front_face) {
+    if (depth == first_depth && first_emitter_pdf && m.is_emissive() && sp.front_face && in_.lights.has_area_lights()) {
+      const float cos_l = std::max(1e-7f, -dot(ray.direction, sp.geometric_normal));
+      *first_emitter_pdf = in_.lights.pdf_area(sp.object, sp.triangle) * hit.t * hit.t / cos_l;
+    }
+    if (m.is_emissive() && sp.front_face && (first_emission || depth != first_depth)) {
       float weight = 1.0f;
       if (!delta_bounce && in_.lights.has_area_lights()) {
         const float cos_l = std::max(1e-7f, -dot(ray.direction, sp.geometric_normal));

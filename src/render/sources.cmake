@@ -6,6 +6,7 @@ list(APPEND OBSCURA_SOURCES
   src/render/light_set.cpp
   src/render/light_shooting.cpp
   src/render/obscurance_integrator.cpp
+  src/render/path_reuse.cpp
   src/render/path_tracer.cpp
   src/render/primary_hits.cpp
   src/render/render_job.cpp

@@ -1,3 +1,3 @@
 obscura_test(render_tests render/render_test.cpp render/light_shooting_test.cpp render/ambient_field_test.cpp render/nondiffuse_render_test.cpp
              render/sparse_test.cpp render/image_regression_test.cpp
-             render/reprojection_test.cpp render/glossy_render_test.cpp)
+             render/reprojection_test.cpp render/glossy_render_test.cpp render/path_reuse_test.cpp)
