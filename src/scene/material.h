@@ -23,8 +23,8 @@ struct Material {
   float transparent = 0.0f;  // smooth dielectric (Fresnel reflection and refraction)
   float translucent = 0.0f;  // Lambertian transmission to the back side
   // Normalised Phong lobe (geometry/phong_lobe.h) of reflectance glossy_color; the path tracer
-  // follows it, the obscurance integrator takes its direct light and counts glossy_color as a
-  // diffuse reflectivity for R IA W (an obscurance has no direction to be glossy about).
+  // follows it; the obscurance side shades it as a diffuse lobe of glossy_color (an obscurance
+  // has no viewing direction to be glossy about).
   float glossy = 0.0f;
   Rgb glossy_color{1.0f};
   float glossy_exponent = 50.0f;  // Phong exponent: higher is sharper; 1 is nearly diffuse
