@@ -4,6 +4,7 @@
 #include "render/camera_obscurance_reuse.h"
 #include "render/independent_frames.h"
 #include "render/light_animation_reuse.h"
+#include "render/path_reuse.h"
 
 namespace obscura {
 
@@ -17,6 +18,14 @@ std::optional<std::string> obscurance_reuse_refusal(const FrameRendererInputs& i
 }
 std::unique_ptr<FrameRenderer> make_obscurance_reuse(const FrameRendererInputs& in) {
   return camera_moves(in) ? make_camera_obscurance_reuse(in) : make_light_animation_reuse(in);
+}
+
+// `havran` and `mis`: path-traced camera animations reuse first hits between neighbour frames (7.1).
+std::unique_ptr<FrameRenderer> make_havran_reuse(const FrameRendererInputs& in) {
+  return make_path_reuse(in, PathReuseWeighting::kHavran);
+}
+std::unique_ptr<FrameRenderer> make_mis_reuse(const FrameRendererInputs& in) {
+  return make_path_reuse(in, PathReuseWeighting::kMis);
 }
 
 std::optional<std::string> never_refused(const FrameRendererInputs&) { return std::nullopt; }
@@ -35,6 +44,14 @@ const Entry kRegistry[] = {
      "per frame, bit for bit the frames of `render --frame N` (7.3); a camera animation (objects and lights still) "
      "adds each diffuse hit to the frames of --reuse-frames neighbours where their eyes see it (7.2)",
      &obscurance_reuse_refusal, &make_obscurance_reuse},
+    {"havran",
+     "path tracer, camera animation: first hits reprojected into the frames within --reuse-frames, averaged plainly "
+     "(Havran et al.; biased on glossy surfaces, 7.1)",
+     &path_reuse_refusal, &make_havran_reuse},
+    {"mis",
+     "path tracer, camera animation: the same reprojected hits weighted by multiple importance sampling over the "
+     "eyes' densities (eq. 7.13), unbiased for any BRDF",
+     &path_reuse_refusal, &make_mis_reuse},
 };
 
 const Entry& entry(const std::string& mode) {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "geometry/phong_lobe.h"
 #include "sampling/warp.h"
 
 namespace obscura {
@@ -76,11 +77,11 @@ bool visible(const RayScene& scene, const MakeRay& make_ray, Vec3 target, Shadow
 }
 }  // namespace
 
-Rgb LightSet::direct_lambert(Vec3 p, Vec3 ng, Vec3 n, Rgb r, float u_select, Vec2 u_point, bool mis_bsdf,
-                             float bsdf_pick, RayCounts& counts, ShadowMemoSlot* memo) const {
+template <typename Brdf, typename BsdfPdf>
+Rgb LightSet::direct(Vec3 p, Vec3 ng, Vec3 n, const Brdf& brdf, const BsdfPdf& bsdf_pdf, float u_select, Vec2 u_point,
+                     bool mis_bsdf, RayCounts& counts, ShadowMemoSlot* memo) const {
   Rgb sum(0.0f);
   size_t slot = 1;  // slot 0 is the area-light sample
-  const Rgb f = r * kInvPi;
   if (!triangles_.empty()) {
     const LightPointSample ls = sample_area(u_select, u_point);
     const Vec3 d = ls.point - p;
@@ -91,8 +92,8 @@ Rgb LightSet::direct_lambert(Vec3 p, Vec3 ng, Vec3 n, Rgb r, float u_select, Vec
       if (visible(scene_, [&] { return spawn_ray_to(p, ng, ls.point); }, ls.point, memo, counts)) {
         const float pdf_solid_angle = ls.pdf_area * dist2 / cos_l;
         float weight = 1.0f;
-        if (mis_bsdf) weight = power_heuristic(pdf_solid_angle, bsdf_pick * cos_s * kInvPi);
-        sum += ls.emission * f * (weight * cos_s / pdf_solid_angle);
+        if (mis_bsdf) weight = power_heuristic(pdf_solid_angle, bsdf_pdf(wi, cos_s));
+        sum += ls.emission * brdf(wi) * (weight * cos_s / pdf_solid_angle);
       }
     }
   }
@@ -105,7 +106,7 @@ Rgb LightSet::direct_lambert(Vec3 p, Vec3 ng, Vec3 n, Rgb r, float u_select, Vec
     const float cos_s = dot(wi, n);
     if (cos_s <= 0 || dot(wi, ng) <= 0) continue;
     if (visible(scene_, [&] { return spawn_ray_to(p, ng, light.position); }, light.position, m, counts))
-      sum += light.intensity * f * (cos_s / dist2);
+      sum += light.intensity * brdf(wi) * (cos_s / dist2);
   }
   for (const DirectionalLight& light : scene_.scene().directional_lights) {
     ShadowMemoSlot* m = memo ? memo + slot : nullptr;
@@ -113,9 +114,25 @@ Rgb LightSet::direct_lambert(Vec3 p, Vec3 ng, Vec3 n, Rgb r, float u_select, Vec
     const Vec3 wi = -light.direction;
     const float cos_s = dot(wi, n);
     if (cos_s <= 0 || dot(wi, ng) <= 0) continue;
-    if (visible(scene_, [&] { return spawn_ray(p, ng, wi); }, wi, m, counts)) sum += light.irradiance * f * cos_s;
+    if (visible(scene_, [&] { return spawn_ray(p, ng, wi); }, wi, m, counts)) sum += light.irradiance * brdf(wi) * cos_s;
   }
   return sum;
+}
+
+Rgb LightSet::direct_lambert(Vec3 p, Vec3 ng, Vec3 n, Rgb r, float u_select, Vec2 u_point, bool mis_bsdf,
+                             float bsdf_pick, RayCounts& counts, ShadowMemoSlot* memo) const {
+  const Rgb f = r * kInvPi;
+  return direct(
+      p, ng, n, [f](Vec3) { return f; }, [bsdf_pick](Vec3, float cos_s) { return bsdf_pick * cos_s * kInvPi; },
+      u_select, u_point, mis_bsdf, counts, memo);
+}
+
+Rgb LightSet::direct_glossy(Vec3 p, Vec3 ng, Vec3 n, Vec3 wo, Rgb ks, float exponent, float u_select, Vec2 u_point,
+                            bool mis_bsdf, RayCounts& counts, ShadowMemoSlot* memo) const {
+  const PhongLobe lobe(exponent);
+  return direct(
+      p, ng, n, [&](Vec3 wi) { return ks * lobe.eval(wo, wi, n); },
+      [&](Vec3 wi, float) { return lobe.pdf(wo, wi, n); }, u_select, u_point, mis_bsdf, counts, memo);
 }
 
 }  // namespace obscura

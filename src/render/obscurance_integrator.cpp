@@ -83,7 +83,7 @@ void ObscuranceIntegrator::first_hit_obscurance(const CameraSample* samples, siz
     if (!in_.scene.intersect(samples[i].ray, &h)) continue;
     const SurfacePoint sp = in_.scene.surface(samples[i].ray, h);
     const Material& m = in_.scene.material(sp.material);
-    if ((!m.two_sided && !sp.front_face) || (m.tint(sp.uv) * m.diffuse).is_black()) continue;
+    if ((!m.two_sided && !sp.front_face) || (m.tint(sp.uv) * m.diffuse + m.glossy_reflectivity()).is_black()) continue;
     hits[i] = sp;
     queries.push_back({sp.position, sp.geometric_normal, sp.shading_normal,
                        obscurance_element(samples[i].pixel, samples[i].sample, 0, 0)});
@@ -149,7 +149,9 @@ void ObscuranceIntegrator::record_path(const CameraSample& cs, RecordedPaths& pa
     const Rgb tint = m.tint(sp.uv);
     // Per side, what multiplies direct light and what multiplies IA W: the same on the front; on
     // the back the leaf's translucency factor may differ from the lobe's fraction (6.2.3).
-    const Rgb lobes[2] = {tint * m.diffuse, tint * m.transmission_color * m.translucent};
+    // A glossy lobe reflects as a diffuse one of its colour here, direct light and IA W alike (an
+    // obscurance has no viewing direction to be glossy about).
+    const Rgb lobes[2] = {tint * m.diffuse + m.glossy_reflectivity(), tint * m.transmission_color * m.translucent};
     const Rgb ambient_lobes[2] = {lobes[0], tint * m.transmission_color * m.back_obscurance_factor()};
     for (int side = 0; side < 2; ++side) {
       const Rgb r = lobes[side], r_ambient = ambient_lobes[side];
