@@ -205,8 +205,7 @@ class PathReuse final : public FrameRenderer {
   const Eye& eye(int frame) {
     auto it = eyes_.find(frame);
     if (it != eyes_.end()) return *it->second;
-    const Scene posed = scene_at_frame(in_.scene, frame);
-    const Camera c = posed.camera ? *posed.camera : in_.rest_camera;
+    const Camera c = camera_at_frame(in_.scene, frame).value_or(in_.rest_camera);  // no posed copy of the scene
     return *eyes_.emplace(frame, std::make_unique<Eye>(c, in_.render.width, in_.render.height)).first->second;
   }
 
