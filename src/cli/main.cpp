@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "cli/commands.h"
+#include "cli/progress_bar.h"
 #include "cli/format.h"
 #include "core/error.h"
 #include "core/json_keys.h"
@@ -48,6 +49,7 @@ std::optional<std::string> unknown_command(const CLI::App& app, int argc, char**
 
 int main(int argc, char** argv) {
   using namespace obscura;
+  cli::exit_on_interrupt();
   CLI::App app{"obscura: obscurances (ambient light with colour bleeding) for fast global illumination"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "obscura 0.1.0");

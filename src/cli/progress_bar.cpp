@@ -20,6 +20,13 @@ void on_signal(int signal) {
     p->cancel = true;
     return;
   }
+  if (!p) {
+    // Before any job can be cancelled (loading, building): nothing has been written yet, so stop
+    // here with the message and status a cancelled job gives. write and _exit are signal-safe.
+    static const char kMessage[] = "\nobscura: interrupted before the work began; nothing was written\n";
+    [[maybe_unused]] const ssize_t n = ::write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
+    ::_exit(130);
+  }
   std::signal(signal, SIG_DFL);
   std::raise(signal);
 }
@@ -33,6 +40,11 @@ std::string format_seconds(double s) {
 }
 
 }  // namespace
+
+void exit_on_interrupt() {
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+}
 
 void cancel_on_interrupt(Progress& progress) {
   g_interruptible = &progress;

@@ -32,5 +32,8 @@ class ProgressBar {
 
 // Installs a SIGINT/SIGTERM handler that sets `progress.cancel` (a second Ctrl-C kills).
 void cancel_on_interrupt(Progress& progress);
+// Installed first thing by main: until a job calls cancel_on_interrupt, Ctrl-C exits 130 at once
+// with "interrupted" (nothing is written before a job starts), not by the signal's default kill.
+void exit_on_interrupt();
 
 }  // namespace obscura::cli
